@@ -1,0 +1,203 @@
+"""Frozen model specification: what the front end hands to the engine.
+
+The front end (``cc3dml.parse``) turns CC3DML into these dataclasses; type names are
+already resolved to type ids, defaults filled in, and every problem reported before
+the engine sees anything.  The engine (``cpm``) never imports lxml; it only reads
+these objects.  Each plugin spec keeps ``source`` so later errors can still point at
+the XML line.
+
+Conventions
+- Type ids are ints (Medium = 0).  Per-type tables are dicts ``{type_id: value}``.
+- Lengths are in pixels, energies in CompuCell3D units.
+- ``None`` means "not given in the XML" where CompuCell3D distinguishes that case.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+
+@dataclass(frozen=True)
+class Source:
+    """Where an element came from: file, 1-based line, element path (``/CompuCell3D/Potts/Steps``)."""
+    file: Optional[str] = None
+    line: Optional[int] = None
+    xpath: str = ""
+
+    def where(self) -> str:
+        loc = self.file or "<xml>"
+        if self.line is not None:
+            loc += f":{self.line}"
+        return f"{loc} {self.xpath}".strip()
+
+
+@dataclass
+class PottsSpec:
+    dim: tuple[int, int, int]
+    steps: int = 0
+    temperature: float = 0.0
+    # per type id fluctuation amplitude (FluctuationAmplitudeParameters or legacy CellMotility)
+    fluctuation_by_type: dict[int, float] = field(default_factory=dict)
+    fluctuation_function: str = "Min"          # Min | Max | ArithmeticAverage
+    neighbor_order: int = 1                    # copy neighbourhood (NeighborOrder wins over FlipNeighborMaxDistance)
+    flip_neighbor_max_distance: Optional[float] = None
+    flip2dim_ratio: float = 1.0
+    boundary: tuple[str, str, str] = ("NoFlux", "NoFlux", "NoFlux")   # "Periodic" | "NoFlux" per axis
+    random_seed: Optional[int] = None
+    rng_name: Optional[str] = None             # "MersenneTwister" | "Legacy" | None (not given)
+    offset: float = 0.0
+    k_boltzmann: float = 1.0
+    acceptance_function: str = "Boltzmann"     # Boltzmann | FirstOrderExpansion
+    metropolis_algorithm: str = "Fast"
+    test_output_generate: bool = False
+    test_run: bool = False
+    debug_output_frequency: int = 0
+    source: Source = field(default_factory=Source)
+
+
+@dataclass
+class CellTypeSpec:
+    id: int
+    name: str
+    frozen: bool = False
+
+
+@dataclass
+class PluginSpec:
+    """One ``<Plugin>`` element.
+
+    ``name`` is the canonical plugin name (aliases such as ``VolumeFlex`` map to
+    ``Volume``); ``params`` is the plugin's own parameter dataclass (below) or None
+    for plugins without parameters (trackers).  Plugins appear in XML order;
+    dependencies CompuCell3D loads implicitly are listed in ``ModelSpec.implicit``.
+    """
+    name: str
+    params: Any = None
+    source: Source = field(default_factory=Source)
+    xml_name: str = ""                          # the Name attribute as written
+
+
+# ---------------------------------------------------------------- energy plugins
+@dataclass
+class VolumeParams:
+    mode: str                                  # "global" | "by_type" | "by_cell"
+    target: float = 0.0                        # global mode
+    lambda_: float = 0.0                       # global mode
+    by_type: dict[int, tuple[float, float]] = field(default_factory=dict)   # type -> (target, lambda); by_type mode
+    expression: Optional[str] = None           # VolumeEnergyExpression (not implemented by the engine yet)
+
+
+@dataclass
+class SurfaceParams:
+    mode: str                                  # "global" | "by_type" | "by_cell"
+    target: float = 0.0
+    lambda_: float = 0.0
+    by_type: dict[int, tuple[float, float]] = field(default_factory=dict)
+    scale: float = 1.0                         # ScaleSurface
+    neighbor_order: Optional[int] = None       # Surface's NeighborOrder child (None = SurfaceTracker default)
+    expression: Optional[str] = None
+
+
+@dataclass
+class ContactParams:
+    energies: dict[tuple[int, int], float] = field(default_factory=dict)  # symmetric: both (a,b) and (b,a) present
+    neighbor_order: int = 1                    # resolved from NeighborOrder or Depth
+    depth: Optional[float] = None
+    weight_by_distance: bool = False
+    missing_pairs: list[tuple[int, int]] = field(default_factory=list)    # type pairs not listed (energy 0), for the one warning
+
+
+@dataclass
+class SurfaceTrackerParams:
+    neighbor_order: int = 1
+
+
+# ---------------------------------------------------------------- initializers (C++ steppables)
+@dataclass
+class PIFInitializerSpec:
+    path: str                                  # resolved absolute path of the PIF file
+    source: Source = field(default_factory=Source)
+
+
+@dataclass
+class UniformRegion:
+    box_min: tuple[int, int, int]
+    box_max: tuple[int, int, int]              # exclusive
+    gap: int = 0
+    width: int = 1
+    types: tuple[int, ...] = ()
+
+
+@dataclass
+class UniformInitializerSpec:
+    regions: list[UniformRegion]
+    source: Source = field(default_factory=Source)
+
+
+@dataclass
+class BlobRegion:
+    center: tuple[int, int, int]
+    radius: int
+    gap: int = 0
+    width: int = 1
+    types: tuple[int, ...] = ()
+
+
+@dataclass
+class BlobInitializerSpec:
+    regions: list[BlobRegion]
+    source: Source = field(default_factory=Source)
+
+
+@dataclass
+class SteppableSpec:
+    """A ``<Steppable>`` the engine does not run itself (kept for information and for get_xml_element)."""
+    type: str
+    frequency: int = 1
+    source: Source = field(default_factory=Source)
+
+
+# ---------------------------------------------------------------- the project
+@dataclass
+class ProjectSpec:
+    """A ``.cc3d`` file's content; paths resolved to absolute paths."""
+    path: str
+    version: Optional[str] = None              # Simulation version="..."
+    xml_script: Optional[str] = None
+    python_script: Optional[str] = None
+    resources: list[str] = field(default_factory=list)
+
+
+@dataclass
+class ModelSpec:
+    potts: PottsSpec
+    cell_types: list[CellTypeSpec]
+    plugins: list[PluginSpec]                  # XML order, first occurrence of each name only
+    initializers: list[Any] = field(default_factory=list)   # PIF/Uniform/Blob specs in XML order
+    steppables: list[SteppableSpec] = field(default_factory=list)
+    implicit: list[str] = field(default_factory=list)       # trackers loaded as dependencies (VolumeTracker, ...)
+    source_file: Optional[str] = None          # the XML file (None for Python-built XML)
+    project: Optional[ProjectSpec] = None
+    cc3d_version: Optional[str] = None         # effective CompuCell3D version whose semantics apply
+    xml_root: Any = None                       # lxml root, for get_xml_element and steering
+    warnings: list[str] = field(default_factory=list)
+
+    # convenience -----------------------------------------------------------
+    def plugin(self, name: str) -> Optional[PluginSpec]:
+        for p in self.plugins:
+            if p.name == name:
+                return p
+        return None
+
+    def has(self, name: str) -> bool:
+        return self.plugin(name) is not None or name in self.implicit
+
+    def type_id(self, name: str) -> int:
+        for t in self.cell_types:
+            if t.name == name:
+                return t.id
+        raise KeyError(name)
+
+    @property
+    def type_names(self) -> dict[int, str]:
+        return {t.id: t.name for t in self.cell_types}
