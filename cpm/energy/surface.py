@@ -1,0 +1,132 @@
+"""Surface: E = Σ_cells λ_S (s·S − |S_T|)²  (CompuCell3D's Surface plugin, §4.2).
+
+S(c) is the SurfaceTracker count of (own pixel, foreign valid neighbour) pairs at the
+tracker's neighbour order (default 1); s is ScaleSurface.  Modes as Volume.  For the
+copy tgt: old → new, over valid q in N_s(tgt):
+ΔS_new = Σ(+1 if σq ≠ new else −1), ΔS_old = Σ(+1 if σq == old else −1), and
+ΔE = λ[(s(S+ΔS) − |T|)² − (sS − |T|)²] per side, in double precision.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from cpm.cells import LAMBDA_SURFACE, SURFACE, TARGET_SURFACE, TYPE
+from cpm.kernels.compose import TermKernel
+from cpm.neighbors import neighbor_index
+from cpm.energy.base import surfaces_from_lattice
+
+NAME = "Surface"
+
+
+@njit(cache=True, inline="always")
+def _dsurf(x, y, z, new, old, S):
+    field = S[0]
+    dims = S[1]
+    per = S[2]
+    so = S[12]
+    dsn = 0
+    dso = 0
+    for k in range(so.shape[0]):
+        q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], dims[0], dims[1], dims[2],
+                           per[0], per[1], per[2])
+        if q < 0:
+            continue
+        s = field[q]
+        dsn += 1 if s != new else -1
+        dso += 1 if s == old else -1
+    return dsn, dso
+
+
+@njit(cache=True, inline="always")
+def _side(lam, S0, dS, target, scale):
+    d = scale * dS
+    return lam * (d * d + 2.0 * d * (scale * S0 - abs(target)))
+
+
+@njit(cache=True)
+def delta_global(idx, x, y, z, new, old, S, P):
+    ci = S[3]
+    g = P[0]
+    dsn, dso = _dsurf(x, y, z, new, old, S)
+    e = 0.0
+    if new != 0:
+        e += _side(g[1], ci[new, SURFACE], dsn, g[0], g[2])
+    if old != 0:
+        e += _side(g[1], ci[old, SURFACE], dso, g[0], g[2])
+    return e
+
+
+@njit(cache=True)
+def delta_by_type(idx, x, y, z, new, old, S, P):
+    ci = S[3]
+    g = P[0]
+    ts = P[1]
+    ls = P[2]
+    dsn, dso = _dsurf(x, y, z, new, old, S)
+    e = 0.0
+    if new != 0:
+        t = ci[new, TYPE]
+        e += _side(ls[t], ci[new, SURFACE], dsn, ts[t], g[2])
+    if old != 0:
+        t = ci[old, TYPE]
+        e += _side(ls[t], ci[old, SURFACE], dso, ts[t], g[2])
+    return e
+
+
+@njit(cache=True)
+def delta_by_cell(idx, x, y, z, new, old, S, P):
+    ci = S[3]
+    cp = S[5]
+    g = P[0]
+    dsn, dso = _dsurf(x, y, z, new, old, S)
+    e = 0.0
+    if new != 0:
+        e += _side(np.float64(cp[new, LAMBDA_SURFACE]), ci[new, SURFACE], dsn,
+                   np.float64(cp[new, TARGET_SURFACE]), g[2])
+    if old != 0:
+        e += _side(np.float64(cp[old, LAMBDA_SURFACE]), ci[old, SURFACE], dso,
+                   np.float64(cp[old, TARGET_SURFACE]), g[2])
+    return e
+
+
+class SurfaceTerm:
+    name = NAME
+
+    def __init__(self, params, n_types: int, column: str = NAME):
+        self.params = params
+        self.n_types = n_types
+        self.column = column
+
+    def kernel(self, sim) -> TermKernel:
+        p = self.params
+        g = np.array([p.target, p.lambda_, p.scale], dtype=np.float64)
+        if p.mode == "global":
+            P, fn = (g,), "delta_global"
+        elif p.mode == "by_type":
+            ts = np.zeros(self.n_types)
+            ls = np.zeros(self.n_types)
+            for t, (target, lam) in p.by_type.items():
+                ts[t], ls[t] = abs(target), lam
+            P, fn = (g, ts, ls), "delta_by_type"
+        else:
+            P, fn = (g,), "delta_by_cell"
+        self.P = P
+        return TermKernel(self.column, __name__, fn, P, trackers=frozenset({"surface"}), total=self.total, owner=self)
+
+    def total(self, sim) -> float:
+        lat = sim.lattice
+        ncap = sim.cells.capacity
+        Sarr = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, sim.surface_offsets, ncap)
+        ids = sim.cells.alive_ids()
+        Sv = Sarr[ids].astype(np.float64) * self.params.scale
+        types = sim.cells.ci[ids, TYPE]
+        p = self.params
+        if p.mode == "global":
+            T, L = np.full(len(ids), abs(p.target)), np.full(len(ids), p.lambda_)
+        elif p.mode == "by_type":
+            T, L = self.P[1][types], self.P[2][types]
+        else:
+            T = np.abs(sim.cells.cp[ids, TARGET_SURFACE].astype(np.float64))
+            L = sim.cells.cp[ids, LAMBDA_SURFACE].astype(np.float64)
+        return float(np.sum(L * (Sv - T) ** 2))

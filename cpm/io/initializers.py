@@ -1,0 +1,80 @@
+"""CompuCell3D's C++ initializers: PIFInitializer, UniformInitializer, BlobInitializer (§6.5-6.6).
+
+All writes go through ``Simulation.set_pixels`` (the kernel's single write path), so
+volumes, surfaces, centres of mass and the boundary set are right from the start and
+cells that lose every pixel to a later box die, as in CompuCell3D.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from cc3dml.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
+from cpm import rng as rngmod
+
+
+def apply_initializers(sim) -> None:
+    for init in sim.model.initializers:
+        if isinstance(init, PIFInitializerSpec):
+            apply_pif(sim, init.path)
+        elif isinstance(init, UniformInitializerSpec):
+            _apply_grid(sim, init.regions, blob=False)
+        elif isinstance(init, BlobInitializerSpec):
+            _apply_grid(sim, init.regions, blob=True)
+        else:  # pragma: no cover - the front end only produces the three above
+            raise NotImplementedError(f"initializer {type(init).__name__} is not implemented yet")
+
+
+def apply_pif(sim, path: str) -> dict[int, int]:
+    """Apply a PIF file; returns {PIF cell id: engine cell id}."""
+    from cpm.io.pif import read_pif
+    boxes = read_pif(path)
+    return apply_pif_boxes(sim, boxes)
+
+
+def apply_pif_boxes(sim, boxes) -> dict[int, int]:
+    ids: dict[int, int] = {}
+    lat = sim.lattice
+    for b in boxes:
+        cid = ids.get(b.cell_id)
+        if cid is None or not sim.cells.is_alive(cid):
+            type_id = sim.type_ids[b.type_name]
+            engine_id = sim.cells.pif_id(b.cell_id) if b.cell_id > 0 else sim.cells.next_id
+            cid = sim.create_cell(type_id, engine_id, b.cluster_id)
+            ids[b.cell_id] = cid
+        sim.set_pixels(lat.box_indices(b.x0, b.x1, b.y0, b.y1, b.z0, b.z1), cid)
+    return ids
+
+
+def _type_rng(sim):
+    """CompuCell3D's singleton generator (same kind and seed as the Potts stream)."""
+    kind = sim.semantics.rng_kind(sim.model.potts.rng_name)
+    if kind == "mt":
+        st = rngmod.mt_new(sim.semantics.mt_seed(sim.seed))
+        return lambda a, b: int(rngmod.mt_integer(st, a, b))
+    st = rngmod.knuth_new(sim.seed)
+    return lambda a, b: int(rngmod.knuth_integer(st, a, b))
+
+
+def _apply_grid(sim, regions, blob: bool) -> None:
+    nx, ny, nz = sim.lattice.dims
+    draw = _type_rng(sim)
+    for r in regions:
+        w, g = int(r.width), int(r.gap)
+        step = w + g
+        if blob:
+            lo, hi = (0, 0, 0), (nx, ny, nz)
+        else:
+            lo, hi = r.box_min, r.box_max
+        wz = w if nz > 1 else 1
+        for z0 in range(lo[2], hi[2], step if nz > 1 else max(hi[2] - lo[2], 1)):
+            for y0 in range(lo[1], hi[1], step):
+                for x0 in range(lo[0], hi[0], step):
+                    if blob:
+                        c = r.center
+                        d2 = (x0 - c[0]) ** 2 + (y0 - c[1]) ** 2 + ((z0 - c[2]) ** 2 if nz > 1 else 0)
+                        if d2 >= r.radius ** 2:
+                            continue
+                    t = r.types[draw(0, len(r.types) - 1)] if len(r.types) > 1 else r.types[0]
+                    x1, y1, z1 = min(x0 + w, nx) - 1, min(y0 + w, ny) - 1, min(z0 + wz, nz) - 1
+                    cid = sim.create_cell(t)
+                    sim.set_pixels(sim.lattice.box_indices(x0, x1, y0, y1, z0, z1), cid)

@@ -1,0 +1,318 @@
+"""The hand-written Metropolis kernels (CompuCell3D's ``metropolisFast``, cc3d-semantics §2).
+
+This file is a *template*: it is valid Python that is never jitted where it stands.
+``compose.py`` copies its source into a generated module next to the glue it
+generates for one set of declared terms, which defines:
+
+- ``delta_energy(idx, x, y, z, new, old, S, TP, out)`` → ΔE summed over exactly the
+  declared terms in registration order, each term's share written to ``out[i]``;
+- ``constraint_energy(idx, new, old, S, TP)`` → 0.0, or the non-zero value of a hard
+  constraint (ConnectivityGlobal) that vetoes a copy that would otherwise be accepted;
+  ``HAS_CONSTRAINT`` says whether any is declared;
+- ``set_pixel(idx, new, S, TP)`` → the single write path: field, trackers that are
+  compiled in, boundary set, term hooks, cell death;
+- ``rng_integer(state, a, b)``, ``rng_ratio(state)`` (and ``rng_geometric``) → the
+  random stream chosen at generation time (CompuCell3D's MT19937 or Knuth for the
+  exact sampler, xoshiro for the boundary sampler);
+- the layout constants of ``S`` (engine state tuple) below.
+
+Engine state tuple S (fixed layout):
+    0 field int32[N]      1 dims int64[3]      2 periodic int64[3]
+    3 ci int64[c,NI]      4 cf float64[c,NF]   5 cp float32[c,NP]
+    6 copy_off int64[k,3] 7 frozen uint8[types]
+    8 bnd_count uint16[N]  9 bnd_pos int64[N]   10 bnd_list int64[N]  11 bnd_size int64[1]
+    12 surf_off int64[m,3]
+Acceptance tuple A: (acc float64[5] = T_global, offset, k_boltzmann, acceptance fn
+(0 Boltzmann, 1 FirstOrderExpansion), fluctuation fn (0 Min, 1 Max, 2 Average);
+temp_by_type float64[types], < 0 where not given).
+"""
+# Names defined by the generated module (listed so linters and readers see them):
+# delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, rng_integer, rng_ratio, rng_geometric,
+# neighbor_index, exp, inf, TYPE, FLUCT
+
+
+def cell_temperature(c, ci, cf, temp_by_type, t_global):
+    """A cell's fluctuation amplitude: per-cell fluctAmpl >= 0, else per type, else global."""
+    f = cf[c, FLUCT]
+    if f >= 0.0:
+        return f
+    t = temp_by_type[ci[c, TYPE]]
+    if t >= 0.0:
+        return t
+    return t_global
+
+
+def effective_temperature(new, old, ci, cf, A):
+    """T of one attempt from the two cells (§2.6): Min (default), Max or ArithmeticAverage."""
+    acc = A[0]
+    tbt = A[1]
+    tg = acc[0]
+    fn = int(acc[4])
+    if fn == 0:
+        a = inf if new == 0 else cell_temperature(new, ci, cf, tbt, tg)
+        b = inf if old == 0 else cell_temperature(old, ci, cf, tbt, tg)
+        return a if a < b else b
+    if fn == 1:
+        a = 4.9e-324 if new == 0 else cell_temperature(new, ci, cf, tbt, tg)
+        b = 4.9e-324 if old == 0 else cell_temperature(old, ci, cf, tbt, tg)
+        return a if a > b else b
+    if new == 0:
+        return cell_temperature(old, ci, cf, tbt, tg)
+    if old == 0:
+        return cell_temperature(new, ci, cf, tbt, tg)
+    return 0.5 * (cell_temperature(new, ci, cf, tbt, tg) + cell_temperature(old, ci, cf, tbt, tg))
+
+
+def acceptance(dE, T, A):
+    """CompuCell3D's acceptance probability (§2.5)."""
+    acc = A[0]
+    if T <= 0.0:
+        if dE > 0.0:
+            return 0.0
+        if dE == 0.0:
+            return 0.5
+        return 1.0
+    offset = acc[1]
+    if dE <= offset:
+        return 1.0
+    if acc[3] == 1.0:
+        p = 1.0 - (dE - offset) / (acc[2] * T)
+        return p if p > 0.0 else 0.0
+    return exp(-(dE - offset) / (acc[2] * T))
+
+
+def copy_target(src, k, S):
+    """Flat index of the k-th copy neighbour of src, or -1 outside a NoFlux axis."""
+    dims = S[1]
+    per = S[2]
+    off = S[6]
+    nx = dims[0]
+    ny = dims[1]
+    x = src % nx
+    y = (src // nx) % ny
+    z = src // (nx * ny)
+    return neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2],
+                          nx, ny, dims[2], per[0], per[1], per[2])
+
+
+def evaluate(tgt, new, old, S, TP, A, out):
+    """ΔE, T and P of copying ``new`` onto ``tgt`` (currently ``old``)."""
+    dims = S[1]
+    nx = dims[0]
+    ny = dims[1]
+    x = tgt % nx
+    y = (tgt // nx) % ny
+    z = tgt // (nx * ny)
+    dE = delta_energy(tgt, x, y, z, new, old, S, TP, out)
+    T = effective_temperature(new, old, S[3], S[4], A)
+    return dE, T, acceptance(dE, T, A)
+
+
+def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
+    """Attempts ``start .. n_attempts-1`` of one MCS with CompuCell3D's draw order (§2.3).
+
+    Draws per attempt: x, y, z (z even when nz == 1), the neighbour index unless the
+    source is frozen, and the acceptance ratio only when P < 1.  When ``trace`` has
+    rows, one row per energy-evaluated attempt is written (target xyz, source xyz, T,
+    accepted, P, per-term ΔE); the function returns early when the buffer is full so
+    the caller can flush it and resume at the returned attempt number.
+    stats: int64[4] += (accepted, energy evaluations, trace rows written, 0).
+    """
+    field = S[0]
+    dims = S[1]
+    ci = S[3]
+    frozen = S[7]
+    nk = S[6].shape[0]
+    nx = dims[0]
+    ny = dims[1]
+    nz = dims[2]
+    cap = trace.shape[0]
+    nterm = out.shape[0]
+    rows = 0
+    for a in range(start, n_attempts):
+        if cap > 0 and rows == cap:
+            stats[2] += rows
+            return a
+        x = rng_integer(rng, 0, nx - 1)
+        y = rng_integer(rng, 0, ny - 1)
+        z = rng_integer(rng, 0, nz - 1)
+        src = x + nx * (y + ny * z)
+        new = field[src]
+        if new != 0 and frozen[ci[new, TYPE]] != 0:
+            continue
+        k = rng_integer(rng, 0, nk - 1)
+        tgt = copy_target(src, k, S)
+        if tgt < 0:
+            continue
+        old = field[tgt]
+        if old == new:
+            continue
+        if old != 0 and frozen[ci[old, TYPE]] != 0:
+            continue
+        dE, T, P = evaluate(tgt, new, old, S, TP, A, out)
+        stats[1] += 1
+        ok = P >= 1.0
+        if not ok:
+            ok = rng_ratio(rng) < P
+        ce = 0.0
+        if HAS_CONSTRAINT and (ok or cap > 0):
+            ce = constraint_energy(tgt, new, old, S, TP)
+            if ce != 0.0:
+                ok = False
+        if cap > 0:
+            r = trace[rows]
+            r[0] = tgt % nx
+            r[1] = (tgt // nx) % ny
+            r[2] = tgt // (nx * ny)
+            r[3] = x
+            r[4] = y
+            r[5] = z
+            r[6] = T
+            r[7] = 1.0 if ok else 0.0
+            r[8] = P
+            for i in range(nterm):
+                r[9 + i] = out[i]
+            r[9 + nterm] = ce
+            rows += 1
+        if ok:
+            set_pixel(tgt, new, S, TP)
+            stats[0] += 1
+    stats[2] += rows
+    return n_attempts
+
+
+def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
+    """One MCS of ``n_attempts`` attempts, simulating only those whose source has an
+    unlike copy neighbour (the boundary set B).
+
+    Attempts whose source is outside B are no-ops whatever the draws, so their number
+    before the next source in B is geometric with p = |B| / N; the source is then
+    uniform over B.  Memorylessness lets p be recomputed after every copy.  Same
+    Markov chain in distribution as ``sweep_exact``.
+    stats: int64[4] += (accepted, energy evaluations, 0, attempts on B).
+    """
+    field = S[0]
+    ci = S[3]
+    frozen = S[7]
+    nk = S[6].shape[0]
+    blist = S[10]
+    bsize = S[11]
+    n_sites = field.shape[0]
+    remaining = n_attempts
+    while True:
+        nb = bsize[0]
+        if nb == 0:
+            break
+        g = rng_geometric(rng, nb / n_sites)
+        if g >= remaining:
+            break
+        remaining -= g + 1
+        src = blist[rng_integer(rng, 0, nb - 1)]
+        stats[3] += 1
+        new = field[src]
+        if new != 0 and frozen[ci[new, TYPE]] != 0:
+            continue
+        tgt = copy_target(src, rng_integer(rng, 0, nk - 1), S)
+        if tgt < 0:
+            continue
+        old = field[tgt]
+        if old == new:
+            continue
+        if old != 0 and frozen[ci[old, TYPE]] != 0:
+            continue
+        dE, T, P = evaluate(tgt, new, old, S, TP, A, out)
+        stats[1] += 1
+        ok = P >= 1.0
+        if not ok:
+            ok = rng_ratio(rng) < P
+        if HAS_CONSTRAINT and ok:
+            ok = constraint_energy(tgt, new, old, S, TP) == 0.0
+        if ok:
+            set_pixel(tgt, new, S, TP)
+            stats[0] += 1
+    return n_attempts
+
+
+def set_pixels(indices, new, S, TP):
+    """Python-side writes (initializers, steppables): the same write path as the sampler."""
+    for i in range(indices.shape[0]):
+        set_pixel(indices[i], new, S, TP)
+
+
+def rebuild_boundary(S):
+    """Recompute the boundary set from scratch (after loading a state)."""
+    field = S[0]
+    off = S[6]
+    dims = S[1]
+    per = S[2]
+    cnt = S[8]
+    pos = S[9]
+    blist = S[10]
+    bsize = S[11]
+    nx = dims[0]
+    ny = dims[1]
+    nz = dims[2]
+    nb = 0
+    for idx in range(field.shape[0]):
+        x = idx % nx
+        y = (idx // nx) % ny
+        z = idx // (nx * ny)
+        c = 0
+        for k in range(off.shape[0]):
+            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, nz, per[0], per[1], per[2])
+            if q >= 0 and field[q] != field[idx]:
+                c += 1
+        cnt[idx] = c
+        if c > 0:
+            pos[idx] = nb
+            blist[nb] = idx
+            nb += 1
+        else:
+            pos[idx] = -1
+    bsize[0] = nb
+
+
+def boundary_update(idx, old, new, S):
+    """Unlike-neighbour counts and B membership after site idx changed old → new."""
+    field = S[0]
+    off = S[6]
+    dims = S[1]
+    per = S[2]
+    cnt = S[8]
+    nx = dims[0]
+    ny = dims[1]
+    x = idx % nx
+    y = (idx // nx) % ny
+    z = idx // (nx * ny)
+    for k in range(off.shape[0]):
+        q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, dims[2], per[0], per[1], per[2])
+        if q < 0:
+            continue
+        s = field[q]
+        d = (1 if s != new else 0) - (1 if s != old else 0)
+        if d != 0:
+            cnt[idx] += d
+            cnt[q] += d
+            boundary_membership(q, S)
+    boundary_membership(idx, S)
+
+
+def boundary_membership(idx, S):
+    cnt = S[8]
+    pos = S[9]
+    blist = S[10]
+    bsize = S[11]
+    p = pos[idx]
+    if cnt[idx] > 0:
+        if p < 0:
+            n = bsize[0]
+            blist[n] = idx
+            pos[idx] = n
+            bsize[0] = n + 1
+    elif p >= 0:
+        n = bsize[0] - 1
+        last = blist[n]
+        blist[p] = last
+        pos[last] = p
+        pos[idx] = -1
+        bsize[0] = n

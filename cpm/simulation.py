@@ -1,0 +1,276 @@
+"""Simulation: state, kernels and the CompuCell3D run schedule.
+
+Built from a ``cc3dml.spec.ModelSpec``.  Holds the lattice, the cell table, one term
+object per declared energy term and the jitted kernel module for exactly those
+terms (``cpm.kernels.compose``).  Every pixel write — sampler, initializers,
+steppables — goes through the kernel's ``set_pixel``.
+"""
+from __future__ import annotations
+
+import math
+import os
+import time
+import warnings
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+
+from cpm import rng as rngmod
+from cpm.cells import (ALIVE, CLUSTER, FLUCT, SURFACE, TYPE, VOLUME, XCM, YCM, ZCM, CellTable)
+from cpm.energy import make_term
+from cpm.kernels.compose import TermKernel, load_kernels
+from cpm.lattice import Lattice
+from cpm.neighbors import offsets as neighbor_offsets
+from cpm.versions import Semantics
+
+SAMPLERS = ("exact", "boundary")
+
+
+@dataclass
+class SweepStats:
+    accepted: int = 0
+    evaluated: int = 0        # attempts for which an energy was computed
+    attempts: int = 0         # attempts represented (lattice sites × Flip2DimRatio per MCS)
+    boundary_hits: int = 0    # boundary sampler: attempts whose source was on the boundary
+
+
+class Simulation:
+    def __init__(self, model, sampler: str = "boundary", seed: Optional[int] = None,
+                 cc3d_version: Optional[str] = None, output_dir: Optional[str] = None):
+        if sampler not in SAMPLERS:
+            raise ValueError(f"unknown sampler {sampler!r}; choose one of {', '.join(SAMPLERS)}")
+        self.model = model
+        self.sampler = sampler
+        self.output_dir = output_dir
+        potts = model.potts
+        self.semantics = Semantics.for_version(cc3d_version or model.cc3d_version)
+        self.lattice = Lattice(potts.dim, potts.boundary)
+        self.n_types = max(t.id for t in model.cell_types) + 1
+        self.type_names = {t.id: t.name for t in model.cell_types}
+        self.type_ids = {t.name: t.id for t in model.cell_types}
+        self.frozen = np.zeros(self.n_types, dtype=np.uint8)
+        for t in model.cell_types:
+            if t.frozen:
+                self.frozen[t.id] = 1
+        self.cells = CellTable()
+        self.copy_offsets = neighbor_offsets(potts.neighbor_order, self.lattice.dims).astype(np.int64)
+        surf_order = 1
+        st = model.plugin("SurfaceTracker")
+        if st is not None and st.params is not None:
+            surf_order = st.params.neighbor_order
+        sp = model.plugin("Surface")
+        if sp is not None and sp.params.neighbor_order is not None and st is None:
+            surf_order = sp.params.neighbor_order
+        self.surface_offsets = neighbor_offsets(surf_order, self.lattice.dims).astype(np.int64)
+
+        # ---- random stream
+        self.seed = self._choose_seed(seed)
+        if sampler == "exact":
+            self.rng_kind = self.semantics.rng_kind(potts.rng_name)
+            if self.rng_kind == "mt":
+                self.rng_state = rngmod.mt_new(self.semantics.mt_seed(self.seed))
+            else:
+                self.rng_state = rngmod.knuth_new(self.seed)
+        else:
+            self.rng_kind = "fast"
+            self.rng_state = rngmod.fast_new(self.seed)
+
+        # ---- acceptance parameters (A tuple)
+        fluct_fn = {"Min": 0, "Max": 1, "ArithmeticAverage": 2}.get(potts.fluctuation_function, 0)
+        acc_fn = 1 if potts.acceptance_function == "FirstOrderExpansion" else 0
+        self.acc = np.array([potts.temperature, potts.offset, potts.k_boltzmann, acc_fn, fluct_fn],
+                            dtype=np.float64)
+        self.temp_by_type = np.full(self.n_types, -1.0)
+        for t, v in potts.fluctuation_by_type.items():
+            self.temp_by_type[t] = v
+
+        # ---- terms, in registration (XML) order
+        self.terms = []
+        for p in model.plugins:
+            term = make_term(p, self)
+            if term is not None:
+                self.terms.append(term)
+        self._build_kernels()
+        self.n_attempts = int(self.lattice.n_sites * potts.flip2dim_ratio)
+        self.mcs = 0
+        self.stats = SweepStats()
+        self.sweep_seconds = 0.0
+        self._trace = None
+
+    # ------------------------------------------------------------------ setup
+    def _choose_seed(self, seed):
+        if seed is None:
+            seed = self.model.potts.random_seed
+        if seed is None:
+            seed = int.from_bytes(os.urandom(4), "little")
+        return int(seed) & 0xFFFFFFFF
+
+    def _build_kernels(self):
+        m = self.model
+        t0 = time.perf_counter()
+        self.term_kernels: list[TermKernel] = [t.kernel(self) for t in self.terms]
+        trackers = set()
+        for tk in self.term_kernels:
+            trackers |= set(tk.trackers)
+        if m.has("SurfaceTracker"):
+            trackers.add("surface")
+        if m.has("CenterOfMass"):
+            trackers.add("com")
+        if m.has("MomentOfInertia"):
+            trackers.add("inertia")
+        if "inertia" in trackers:
+            trackers.add("com")
+        self.trackers = frozenset(trackers)
+        self.K = load_kernels(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
+        self.TP = tuple(tk.params for tk in self.term_kernels)
+        self.term_out = np.zeros(max(len(self.term_kernels), 1), dtype=np.float64)
+        # boundary set: all-zero counts and an empty set are exact for an all-Medium lattice;
+        # from then on set_pixel keeps them (rebuild_boundary only after loading a state)
+        n = self.lattice.n_sites
+        if self.sampler == "boundary":
+            self._bnd = (np.zeros(n, dtype=np.uint16), np.full(n, -1, dtype=np.int64),
+                         np.zeros(n, dtype=np.int64), np.zeros(1, dtype=np.int64))
+        else:
+            self._bnd = (np.zeros(1, dtype=np.uint16), np.full(1, -1, dtype=np.int64),
+                         np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64))
+        self.setup_seconds = time.perf_counter() - t0
+        self.compile_seconds = 0.0
+
+    @property
+    def S(self):
+        lat = self.lattice
+        ci, cf, cp = self.cells.arrays()
+        b = self._bnd
+        return (lat.field, lat.dims_arr, lat.periodic_arr, ci, cf, cp, self.copy_offsets, self.frozen,
+                b[0], b[1], b[2], b[3], self.surface_offsets)
+
+    @property
+    def A(self):
+        return (self.acc, self.temp_by_type)
+
+    def refresh_params(self):
+        """Re-read term parameter tuples (after a steppable changed a term's tables)."""
+        self.TP = tuple(tk.params for tk in self.term_kernels)
+
+    def warm_up(self):
+        """Compile (or load from the on-disk cache) every kernel the run will call."""
+        t0 = time.perf_counter()
+        S = self.S
+        self.K.set_pixels(np.zeros(0, dtype=np.int64), 0, S, self.TP)
+        stats = np.zeros(4, dtype=np.int64)
+        if self.sampler == "exact":
+            state = self.rng_state.copy()
+            self.K.sweep_exact(0, 0, S, self.TP, self.A, state, self.term_out,
+                               np.zeros((0, 10 + len(self.term_out))), stats)
+        else:
+            state = self.rng_state.copy()
+            self.K.sweep_boundary(0, S, self.TP, self.A, state, self.term_out, stats)
+        self.compile_seconds += time.perf_counter() - t0
+
+    # ------------------------------------------------------------------ writes
+    def create_cell(self, type_id: int, cell_id: Optional[int] = None, cluster_id: Optional[int] = None) -> int:
+        cid = self.cells.create(type_id, cell_id, cluster_id)
+        return cid
+
+    def set_pixels(self, indices, cell_id: int):
+        """Assign ``cell_id`` (0 = Medium) to the flat ``indices`` through the single write path."""
+        idx = np.ascontiguousarray(np.asarray(indices, dtype=np.int64).ravel())
+        if cell_id != 0 and not self.cells.is_alive(cell_id):
+            raise ValueError(f"cell {cell_id} does not exist")
+        self.K.set_pixels(idx, np.int32(cell_id), self.S, self.TP)
+
+    # ------------------------------------------------------------------ initializers
+    def initialize(self):
+        from cpm.io.initializers import apply_initializers
+        apply_initializers(self)
+
+    # ------------------------------------------------------------------ sweeps
+    def sweep(self) -> SweepStats:
+        """One MCS: ``n_attempts`` copy attempts with the chosen sampler."""
+        S, TP, A = self.S, self.TP, self.A
+        st = np.zeros(4, dtype=np.int64)
+        t0 = time.perf_counter()
+        if self.sampler == "exact":
+            if self._trace is not None:
+                self._sweep_traced(S, TP, A, st)
+            else:
+                self.K.sweep_exact(self.n_attempts, 0, S, TP, A, self.rng_state, self.term_out,
+                                   _NO_TRACE, st)
+        else:
+            self.K.sweep_boundary(self.n_attempts, S, TP, A, self.rng_state, self.term_out, st)
+        self.sweep_seconds += time.perf_counter() - t0
+        out = SweepStats(int(st[0]), int(st[1]), self.n_attempts, int(st[3]))
+        self.stats.accepted += out.accepted
+        self.stats.evaluated += out.evaluated
+        self.stats.attempts += out.attempts
+        self.stats.boundary_hits += out.boundary_hits
+        return out
+
+    def _sweep_traced(self, S, TP, A, st):
+        buf = self._trace.buffer
+        a = 0
+        while True:
+            before = st[2]
+            a = self.K.sweep_exact(self.n_attempts, a, S, TP, A, self.rng_state, self.term_out, buf, st)
+            self._trace.write(buf[: st[2] - before])
+            if a >= self.n_attempts:
+                break
+
+    # ------------------------------------------------------------------ trace output
+    def start_trace(self, path):
+        from cpm.io.trace import TraceWriter
+        if self.sampler != "exact":
+            raise ValueError("TestOutputGenerate records CompuCell3D's attempt stream: use --sampler exact")
+        self._trace = TraceWriter(path, self)
+
+    def stop_trace(self):
+        if self._trace is not None:
+            self._trace.close()
+            self._trace = None
+
+    # ------------------------------------------------------------------ queries
+    def energy_terms(self) -> dict[str, float]:
+        return {tk.name: tk.total(self) for tk in self.term_kernels if tk.total}
+
+    def total_energy(self) -> float:
+        return float(sum(self.energy_terms().values()))
+
+    def delta_energy(self, tgt: int, new: int) -> tuple[float, np.ndarray]:
+        """ΔE of copying cell ``new`` onto flat site ``tgt`` (not applied) and per-term shares."""
+        old = int(self.lattice.field[tgt])
+        out = np.zeros_like(self.term_out)
+        dE, T, P = self.K.evaluate(np.int64(tgt), np.int32(new), np.int32(old), self.S, self.TP, self.A, out)
+        return dE, out[: len(self.term_kernels)]
+
+    def com(self, cell_id: int) -> tuple[float, float, float]:
+        ci, cf = self.cells.ci, self.cells.cf
+        V = ci[cell_id, VOLUME]
+        if V <= 0:
+            return 0.0, 0.0, 0.0
+        if "com" in self.trackers:
+            return cf[cell_id, XCM] / V, cf[cell_id, YCM] / V, cf[cell_id, ZCM] / V
+        x, y, z = self.lattice.coords(np.nonzero(self.lattice.field == cell_id)[0])
+        return float(x.mean()), float(y.mean()), float(z.mean())
+
+    def cell_table_rows(self):
+        """(id, type name, volume, surface, xCOM, yCOM, zCOM) per live cell; surface from the
+        tracker when compiled in, else counted from the lattice."""
+        from cpm.energy.base import surfaces_from_lattice
+        ids = self.cells.alive_ids()
+        ci = self.cells.ci
+        if "surface" in self.trackers:
+            surf = ci[:, SURFACE]
+        else:
+            lat = self.lattice
+            surf = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, self.surface_offsets,
+                                         self.cells.capacity)
+        rows = []
+        for c in ids:
+            x, y, z = self.com(int(c))
+            rows.append((int(c), self.type_names.get(int(ci[c, TYPE]), str(ci[c, TYPE])),
+                         int(ci[c, VOLUME]), int(surf[c]), x, y, z))
+        return rows
+
+
+_NO_TRACE = np.zeros((0, 10), dtype=np.float64)
