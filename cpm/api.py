@@ -1,0 +1,115 @@
+"""Library entry points: load a model, build a simulation, run it with outputs.
+
+    sim = cpm.api.simulation("model.cc3d", sampler="exact", seed=1)
+    result = cpm.api.run(sim, steps=100, out="out/")
+"""
+from __future__ import annotations
+
+import ast
+import os
+import sys
+import time
+from typing import Optional
+
+from cpm.run import Runner
+from cpm.simulation import Simulation
+
+
+def load_model(path, cc3d_version: Optional[str] = None):
+    from cc3dml.parse import load_model as _load
+    return _load(path, cc3d_version=cc3d_version)
+
+
+def simulation(model_or_path, sampler: str = "boundary", seed: Optional[int] = None,
+               cc3d_version: Optional[str] = None, output_dir: Optional[str] = None,
+               initialize: bool = True) -> Simulation:
+    model = model_or_path
+    if isinstance(model_or_path, (str, os.PathLike)):
+        model = load_model(model_or_path, cc3d_version)
+    if model.potts.test_output_generate and sampler != "exact":
+        print("note: <TestOutputGenerate/> records CompuCell3D's attempt stream; using --sampler exact",
+              file=sys.stderr)
+        sampler = "exact"
+    sim = Simulation(model, sampler=sampler, seed=seed, cc3d_version=cc3d_version, output_dir=output_dir)
+    sim.warm_up()
+    if initialize:
+        sim.initialize()
+    return sim
+
+
+def script_only_runs(script_path: str) -> bool:
+    """True when a project's main script does nothing but import and call CompuCellSetup.run()
+    (as the conformance scenes' scripts do), so the XML alone defines the run."""
+    try:
+        tree = ast.parse(open(script_path).read())
+    except (OSError, SyntaxError):
+        return False
+    for node in tree.body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            continue
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
+            continue   # docstring
+        if (isinstance(node, ast.Expr) and isinstance(node.value, ast.Call)
+                and isinstance(node.value.func, ast.Attribute) and node.value.func.attr == "run"):
+            continue
+        return False
+    return True
+
+
+class ProgressBar:
+    """A one-line progress bar with MCS/s on stderr, for runs longer than ~2 s."""
+
+    def __init__(self, stream=sys.stderr, min_seconds: float = 2.0):
+        self.stream = stream
+        self.min_seconds = min_seconds
+        self.last = 0.0
+        self.shown = False
+
+    def __call__(self, mcs, total, elapsed):
+        if elapsed < self.min_seconds and mcs < total:
+            return
+        now = time.perf_counter()
+        if mcs < total and now - self.last < 0.2:
+            return
+        self.last = now
+        frac = mcs / total if total else 1.0
+        width = 30
+        bar = "#" * int(frac * width) + "-" * (width - int(frac * width))
+        rate = mcs / elapsed if elapsed > 0 else 0.0
+        eta = (total - mcs) / rate if rate > 0 else 0.0
+        self.stream.write(f"\r[{bar}] {mcs}/{total} MCS  {rate:8.1f} MCS/s  ETA {eta:6.1f} s")
+        self.shown = True
+        if mcs >= total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def run(sim: Simulation, steps: Optional[int] = None, out: Optional[str] = None, steppables=(),
+        progress=None, snapshot_every: int = 0, runner: Optional[Runner] = None):
+    from cpm.io import outputs
+    if out:
+        outputs.ensure_dir(out)
+        sim.output_dir = out
+    snap = None
+    if out and snapshot_every:
+        snapdir = outputs.ensure_dir(os.path.join(out, "snapshots"))
+        snap = lambda mcs: outputs.render_field(sim, os.path.join(snapdir, f"field_{mcs:07d}.png"),
+                                                title=f"MCS {mcs}")
+    r = runner or Runner(sim, steppables, steps=steps, progress=progress,
+                         snapshot_every=snapshot_every, snapshot=snap)
+    if runner is not None:
+        r.progress, r.snapshot_every, r.snapshot = progress, snapshot_every, snap
+        if steps is not None:
+            r.steps = int(steps)
+    result = r.run()
+    return result
+
+
+def write_outputs(sim, result, out, extra=None) -> dict:
+    from cpm.io import outputs
+    outputs.ensure_dir(out)
+    outputs.write_cells_csv(sim, os.path.join(out, "cells.csv"))
+    if sim.lattice.dims[2] >= 1:
+        outputs.render_field(sim, os.path.join(out, "field.png"),
+                             title=f"{os.path.basename(sim.model.source_file or 'model')} — MCS {sim.mcs + 1}")
+    return outputs.write_summary(sim, result, os.path.join(out, "summary.json"), extra)
