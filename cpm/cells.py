@@ -111,6 +111,10 @@ class CellTable:
         n = self.next_id
         return np.nonzero(self.ci[:n, ALIVE])[0]
 
+    def created_ids(self) -> np.ndarray:
+        """Every id ever created, dead ones included (energy totals count a dead cell at V = 0)."""
+        return np.arange(1, self.next_id)[self.ci[1:self.next_id, TYPE] >= 0]
+
     def is_alive(self, cell_id: int) -> bool:
         return 0 < cell_id < self.capacity and bool(self.ci[cell_id, ALIVE])
 

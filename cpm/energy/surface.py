@@ -118,7 +118,7 @@ class SurfaceTerm:
         lat = sim.lattice
         ncap = sim.cells.capacity
         Sarr = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, sim.surface_offsets, ncap)
-        ids = sim.cells.alive_ids()
+        ids = sim.cells.created_ids()   # dead cells count with V = S = 0 (CompuCell3D's ΔE for a vanishing cell)
         Sv = Sarr[ids].astype(np.float64) * self.params.scale
         types = sim.cells.ci[ids, TYPE]
         p = self.params

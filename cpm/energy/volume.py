@@ -86,7 +86,7 @@ class VolumeTerm:
         return TermKernel(self.column, __name__, fn, P, total=self.total, owner=self)
 
     def total(self, sim) -> float:
-        ids = sim.cells.alive_ids()
+        ids = sim.cells.created_ids()   # dead cells count with V = S = 0 (CompuCell3D's ΔE for a vanishing cell)
         V = np.bincount(sim.lattice.field, minlength=sim.cells.capacity)[ids].astype(np.float64)
         types = sim.cells.ci[ids, TYPE]
         p = self.params

@@ -1,0 +1,97 @@
+"""After long random runs every tracked quantity equals a recomputation from the lattice,
+exactly (volumes, surfaces, NoFlux centre-of-mass sums, inertia sums, boundary set);
+on periodic axes CompuCell3D's shifted centre of mass agrees with an unwrapped
+recomputation to 1e-9 px (cells much smaller than the lattice)."""
+import numpy as np
+import pytest
+
+from cpm.cells import ALIVE, SURFACE, SX, SXX, SXY, SXZ, SY, SYY, SYZ, SZ, SZZ, VOLUME, XCM, YCM, ZCM
+from cpm.energy.base import surfaces_from_lattice
+from cpm.neighbors import neighbor_index
+from cpm.simulation import Simulation
+from cpm.trackers.inertia import recompute_sums
+from tests.helpers import contact, fill_random_cells, make_model, surface, volume
+
+
+def check_tracked_state(sim):
+    lat, cells = sim.lattice, sim.cells
+    ci, cf = cells.ci, cells.cf
+    n = cells.next_id
+    V = np.bincount(lat.field, minlength=cells.capacity)
+    assert np.array_equal(ci[1:n, VOLUME], V[1:n])
+    assert np.array_equal(ci[1:n, ALIVE].astype(bool), V[1:n] > 0)
+    if "surface" in sim.trackers:
+        S = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, sim.surface_offsets, cells.capacity)
+        assert np.array_equal(ci[1:n, SURFACE], S[1:n])
+    nx, ny, nz = lat.dims
+    for c in cells.alive_ids():
+        idx = np.nonzero(lat.field == c)[0]
+        xyz = lat.coords(idx)
+        if "inertia" in sim.trackers:
+            assert tuple(ci[c, [SX, SY, SZ, SXX, SYY, SZZ, SXY, SXZ, SYZ]]) == recompute_sums(lat.field, lat.dims, c)
+        if "com" in sim.trackers:
+            for axis, col in enumerate((XCM, YCM, ZCM)):
+                N = lat.dims[axis]
+                if lat.periodic_arr[axis]:
+                    # unwrapped recomputation: circular mean position, then the minimum images
+                    p = xyz[axis].astype(float)
+                    ang = np.angle(np.exp(2j * np.pi * p / N).mean())
+                    ref = (ang / (2 * np.pi) * N) % N
+                    unwrapped = ref + ((p - ref + N / 2) % N - N / 2)
+                    com = unwrapped.mean() % N
+                    got = (cf[c, col] / ci[c, VOLUME]) % N
+                    d = min(abs(got - com), N - abs(got - com))
+                    assert d < 1e-9, (c, axis, got, com)
+                else:
+                    assert cf[c, col] == float(xyz[axis].sum())
+    if sim.sampler == "boundary":
+        cnt, pos, blist, bsize = sim._bnd
+        members = set(blist[: bsize[0]].tolist())
+        assert len(members) == bsize[0]
+        off = sim.copy_offsets
+        per = lat.periodic_arr
+        for idx in range(lat.n_sites):
+            x, y, z = (int(v) for v in lat.coords(idx))
+            c = 0
+            for k in range(len(off)):
+                q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, nz, per[0], per[1], per[2])
+                if q >= 0 and lat.field[q] != lat.field[idx]:
+                    c += 1
+            assert cnt[idx] == c
+            assert (idx in members) == (c > 0)
+            if c > 0:
+                assert blist[pos[idx]] == idx
+
+
+GEOMS = [((30, 28, 1), ("NoFlux", "NoFlux", "NoFlux")),
+         ((30, 28, 1), ("Periodic", "Periodic", "NoFlux")),
+         ((12, 11, 10), ("Periodic", "NoFlux", "Periodic"))]
+
+
+@pytest.mark.parametrize("sampler", ["exact", "boundary"])
+@pytest.mark.parametrize("geom", GEOMS, ids=["2D-noflux", "2D-periodic", "3D-mixed"])
+def test_tracked_sums_equal_recomputation_after_long_runs(geom, sampler):
+    dims, bnd = geom
+    model = make_model(dims, bnd, [volume("global", target=16, lam=3.0), surface("global", target=16, lam=0.3),
+                                   contact(neighbor_order=2)], neighbor_order=2, temperature=8.0,
+                       implicit=["CenterOfMass", "MomentOfInertia"])
+    sim = Simulation(model, sampler=sampler, seed=11)
+    fill_random_cells(sim, n_cells=14, seed=4, block=4)
+    check_tracked_state(sim)
+    for _ in range(100):
+        sim.sweep()
+    assert sim.stats.accepted > 500    # the run really moved pixels
+    assert len(sim.cells) >= 8         # ... and cells survived to be checked
+    check_tracked_state(sim)
+
+
+def test_cells_that_lose_every_pixel_are_destroyed():
+    model = make_model((20, 20, 1), plugins=[volume("global", target=0, lam=5.0), contact()], temperature=5.0,
+                       implicit=["CenterOfMass"])
+    sim = Simulation(model, sampler="boundary", seed=2)
+    fill_random_cells(sim, n_cells=6, seed=1, block=2)
+    for _ in range(200):
+        sim.sweep()
+    assert len(sim.cells) == 0          # target volume 0 wins: every cell vanished
+    assert not sim.lattice.field.any()
+    check_tracked_state(sim)
