@@ -53,6 +53,7 @@ class PottsSpec:
     test_run: bool = False
     debug_output_frequency: int = 0
     source: Source = field(default_factory=Source)
+    lattice_type: str = "Square"               # LatticeType (only Square is implemented)
 
 
 @dataclass
@@ -112,11 +113,19 @@ class SurfaceTrackerParams:
     neighbor_order: int = 1
 
 
+@dataclass
+class SecretionParams:
+    """Secretion without <Field> children (the only form accepted): no effect on the dynamics."""
+    disable_pixel_tracker: bool = False
+    disable_boundary_pixel_tracker: bool = False
+
+
 # ---------------------------------------------------------------- initializers (C++ steppables)
 @dataclass
 class PIFInitializerSpec:
     path: str                                  # resolved absolute path of the PIF file
     source: Source = field(default_factory=Source)
+    boxes: list = field(default_factory=list)  # cpm.io.pif.PifBox list, already read and validated
 
 
 @dataclass
@@ -159,6 +168,16 @@ class SteppableSpec:
 
 # ---------------------------------------------------------------- the project
 @dataclass
+class ResourceSpec:
+    """One ``<Resource>`` of a ``.cc3d`` file (path resolved)."""
+    path: str
+    type: Optional[str] = None                 # Type="Python" ...
+    module: Optional[str] = None
+    origin: Optional[str] = None
+    copy: bool = True                          # Copy="No" -> False
+
+
+@dataclass
 class ProjectSpec:
     """A ``.cc3d`` file's content; paths resolved to absolute paths."""
     path: str
@@ -166,6 +185,10 @@ class ProjectSpec:
     xml_script: Optional[str] = None
     python_script: Optional[str] = None
     resources: list[str] = field(default_factory=list)
+    folder: str = ""                           # the .cc3d file's folder: base of all relative paths
+    pif_file: Optional[str] = None             # <PIFFile> (informational; PIFInitializer uses PIFName)
+    resource_specs: list[ResourceSpec] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -181,6 +204,14 @@ class ModelSpec:
     cc3d_version: Optional[str] = None         # effective CompuCell3D version whose semantics apply
     xml_root: Any = None                       # lxml root, for get_xml_element and steering
     warnings: list[str] = field(default_factory=list)
+    # every plugin (explicit and implicit) in the order CompuCell3D initialises them:
+    # dependencies before the plugin that loads them, extraInit-time ones last
+    load_order: list[str] = field(default_factory=list)
+    # effective SurfaceTracker neighbour order (Surface's NeighborOrder child or
+    # SurfaceTracker's own, whichever CompuCell3D honours; 1 by default)
+    surface_tracker_order: int = 1
+    # features skipped because they are not implemented (only with allow_not_implemented)
+    not_implemented: list[str] = field(default_factory=list)
 
     # convenience -----------------------------------------------------------
     def plugin(self, name: str) -> Optional[PluginSpec]:

@@ -1,0 +1,94 @@
+"""CompuCell3D plugins and steppables this simulator does not implement yet.
+
+The one place that lists them.  A name here gives the error "X is a CompuCell3D plugin
+that is not implemented yet" (collected as a not-implemented item, see
+``ModelErrors.not_implemented``), instead of "unknown plugin".  When a parser for one of
+them is added to ``registry.MODULES``, delete its name here (a test checks the two
+lists do not overlap).
+
+Values are the feature name reported (aliases map to their main plugin).
+Names taken from CompuCell3D 4.8.0's plugin/steppable registrations.
+"""
+from __future__ import annotations
+
+NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
+    # used by the protocell model: parsers to come
+    "FocalPointPlasticity": "FocalPointPlasticity",
+    "LengthConstraint": "LengthConstraint",
+    "LengthConstraintLocalFlex": "LengthConstraint",
+    "Connectivity": "Connectivity",
+    "ExternalPotential": "ExternalPotential",
+    # the rest of CompuCell3D
+    "AdhesionFlex": "AdhesionFlex",
+    "BoundaryMonitor": "BoundaryMonitor",
+    "CellBoundaryTracker": "CellBoundaryTracker",
+    "CellOrientation": "CellOrientation",
+    "CellTypeMonitor": "CellTypeMonitor",
+    "Chemotaxis": "Chemotaxis",
+    "ChemotaxisDicty": "ChemotaxisDicty",
+    "ClusterSurface": "ClusterSurface",
+    "ClusterSurfaceTracker": "ClusterSurfaceTracker",
+    "ConnectivityGlobal": "ConnectivityGlobal",
+    "ConnectivityLocalFlex": "ConnectivityLocalFlex",
+    "ContactCompartment": "ContactCompartment",
+    "ContactInternal": "ContactInternal",
+    "ContactLocalFlex": "ContactLocalFlex",
+    "ContactLocalProduct": "ContactLocalProduct",
+    "ContactMultiCad": "ContactMultiCad",
+    "ContactOrientation": "ContactOrientation",
+    "ConvergentExtension": "ConvergentExtension",
+    "Curvature": "Curvature",
+    "CurvatureCalculator": "CurvatureCalculator",
+    "Elasticity": "Elasticity",
+    "ElasticityEnergy": "Elasticity",
+    "ElasticityTracker": "ElasticityTracker",
+    "GlobalBoundaryPixelTracker": "GlobalBoundaryPixelTracker",
+    "ImplicitMotility": "ImplicitMotility",
+    "Mitosis": "Mitosis",
+    "MitosisSimple": "MitosisSimple",
+    "OrientedContact": "OrientedContact",
+    "OrientedGrowth": "OrientedGrowth",
+    "OrientedGrowth2": "OrientedGrowth2",
+    "PDESolverCaller": "PDESolverCaller",
+    "Plasticity": "Plasticity",
+    "PlasticityEnergy": "Plasticity",
+    "PlasticityTracker": "PlasticityTracker",
+    "Polarization23": "Polarization23",
+    "PolarizationVector": "PolarizationVector",
+    "SecretionLocalFlex": "SecretionLocalFlex",
+    "VectorFieldPolarization": "VectorFieldPolarization",
+    "Viscosity": "Viscosity",
+}
+
+NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
+    "AdvectionDiffusionSolverFE": "AdvectionDiffusionSolverFE",
+    "BiasVectorSteppable": "BiasVectorSteppable",
+    "BoxWatcher": "BoxWatcher",
+    "CGALMeshDumper": "CGALMeshDumper",
+    "CleaverMeshDumper": "CleaverMeshDumper",
+    "DictyChemotaxisSteppable": "DictyChemotaxisSteppable",
+    "DictyInitializer": "DictyInitializer",
+    "DiffusionSolverFE": "DiffusionSolverFE",
+    "DiffusionSolverFE_Implicit": "DiffusionSolverFE_Implicit",
+    "DiffusionSolverFE_OpenCL": "DiffusionSolverFE_OpenCL",
+    "FastDiffusionSolver2DFE": "FastDiffusionSolver2DFE",
+    "FieldManager": "FieldManager",
+    "FlexibleDiffusionSolverADE": "FlexibleDiffusionSolverADE",
+    "FlexibleDiffusionSolverFE": "FlexibleDiffusionSolverFE",
+    "FlexibleReactionDiffusionSolverFE": "FlexibleReactionDiffusionSolverFE",
+    "FoamDataOutput": "FoamDataOutput",
+    "KernelDiffusionSolver": "KernelDiffusionSolver",
+    "Mitosis": "Mitosis",
+    "ObjInitializer": "ObjInitializer",
+    "PIFDumper": "PIFDumper",
+    "PolygonInitializer": "PolygonInitializer",
+    "RandomBlobInitializer": "RandomBlobInitializer",
+    "RandomFieldInitializer": "RandomFieldInitializer",
+    "ReactionDiffusionSolverFE": "ReactionDiffusionSolverFE",
+    "ReactionDiffusionSolverFE_OpenCL_Implicit": "ReactionDiffusionSolverFE_OpenCL_Implicit",
+    "ReactionDiffusionSolverFE_SavHog": "ReactionDiffusionSolverFE_SavHog",
+    "ReactionDiffusionSolverFVM": "ReactionDiffusionSolverFVM",
+    "SteadyStateDiffusionSolver": "SteadyStateDiffusionSolver",
+    "SteadyStateDiffusionSolver2D": "SteadyStateDiffusionSolver2D",
+    "TubeInitializer": "TubeInitializer",
+}

@@ -1,0 +1,93 @@
+"""<Steppable Type="PIFInitializer"><PIFName>path</PIFName>: cells from a PIF file.
+
+The path is resolved against the project folder (the .cc3d file's folder, or the XML
+file's folder for a bare .xml; ``base_dir`` for Python-built XML).  The file is read
+here and every box checked (0 <= low <= high < dim on each axis, type name defined),
+so the engine gets validated boxes.
+"""
+from __future__ import annotations
+
+import os
+
+from cpm.io.pif import PifError, read_pif
+
+from ..errors import did_you_mean
+from ..spec import PIFInitializerSpec
+from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser
+
+MAX_BOX_ERRORS = 20
+
+
+def resolve(name: str, base_dir) -> str:
+    base = base_dir or os.getcwd()
+    return os.path.normpath(os.path.join(base, name))
+
+
+def parse(el, ctx):
+    ctx.check_children(el, ("PIFName",), "the PIFInitializer steppable")
+    name_el = ctx.first(el, "PIFName")
+    if name_el is None:
+        ctx.error(el, "PIFInitializer needs <PIFName>", "add <PIFName>Simulation/cells.piff</PIFName>")
+        return None
+    name = ctx.text(name_el).strip()
+    if not name:
+        ctx.error(name_el, "empty <PIFName>")
+        return None
+    if os.path.isabs(name):
+        ctx.warn(name_el, "absolute PIFName: CompuCell3D joins PIFName to the project folder and "
+                          "would not find it", "use a path relative to the project folder")
+    path = resolve(name, ctx.base_dir)
+    src = ctx.src(el)
+    if not os.path.isfile(path):
+        hint = None
+        if ctx.base_dir:
+            alt = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(ctx.base_dir)), name))
+            if os.path.isfile(alt):
+                hint = (f"{alt} exists: PIFName is relative to the project folder (the .cc3d "
+                        f"file's folder); load the .cc3d project, or give base_dir")
+        ctx.error(name_el, f"PIF file not found: {path}", hint)
+        return PIFInitializerSpec(path=path, source=src)
+    try:
+        boxes = read_pif(path)
+    except PifError as e:
+        for ln, msg in e.problems[:MAX_BOX_ERRORS]:
+            ctx.diag.error_at(path, ln, "PIF", msg)
+        if len(e.problems) > MAX_BOX_ERRORS:
+            ctx.diag.error_at(path, None, "PIF", f"... and {len(e.problems) - MAX_BOX_ERRORS} more malformed lines")
+        return PIFInitializerSpec(path=path, source=src)
+    except OSError as e:
+        ctx.error(name_el, f"cannot read PIF file {path}: {e.strerror or e}")
+        return PIFInitializerSpec(path=path, source=src)
+
+    problems = 0
+    dim = ctx.dim
+    for b in boxes:
+        msgs = []
+        if b.cell_id < 0:
+            msgs.append((f"negative cell id {b.cell_id}", None))
+        if b.cluster_id is not None and b.cluster_id < 0:
+            msgs.append((f"negative cluster id {b.cluster_id}", None))
+        if dim is not None:
+            for axis, lo, hi, n in (("x", b.x0, b.x1, dim[0]), ("y", b.y0, b.y1, dim[1]),
+                                    ("z", b.z0, b.z1, dim[2])):
+                if lo > hi:
+                    msgs.append((f"box {axis} range {lo}..{hi} is empty (low > high)",
+                                 "write the low coordinate first"))
+                elif lo < 0 or hi >= n:
+                    msgs.append((f"box {axis} range {lo}..{hi} lies outside the lattice "
+                                 f"({axis} must be in 0..{n - 1})", None))
+        if ctx.has_celltype_plugin or ctx.types:
+            if b.type_name not in ctx.types:
+                msgs.append((f"unknown cell type '{b.type_name}'",
+                             did_you_mean(b.type_name, ctx.types, "cell types")))
+        for msg, hint in msgs:
+            problems += 1
+            if problems <= MAX_BOX_ERRORS:
+                ctx.diag.error_at(path, b.line, f"cell {b.cell_id}", msg, hint)
+    if problems > MAX_BOX_ERRORS:
+        ctx.diag.error_at(path, None, "PIF", f"... and {problems - MAX_BOX_ERRORS} more bad boxes")
+    return PIFInitializerSpec(path=path, source=src, boxes=boxes)
+
+
+PARSERS = [ElementParser(name="PIFInitializer", kind=STEPPABLE, parse=parse, role=ROLE_INITIALIZER,
+                         requires=("VolumeTracker",), summary="cells from a PIF file")]
