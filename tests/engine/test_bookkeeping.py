@@ -72,7 +72,8 @@ GEOMS = [((30, 28, 1), ("NoFlux", "NoFlux", "NoFlux")),
 @pytest.mark.parametrize("geom", GEOMS, ids=["2D-noflux", "2D-periodic", "3D-mixed"])
 def test_tracked_sums_equal_recomputation_after_long_runs(geom, sampler):
     dims, bnd = geom
-    model = make_model(dims, bnd, [volume("global", target=16, lam=3.0), surface("global", target=16, lam=0.3),
+    tv, ts = (16, 16) if dims[2] == 1 else (27, 54)
+    model = make_model(dims, bnd, [volume("global", target=tv, lam=3.0), surface("global", target=ts, lam=0.3),
                                    contact(neighbor_order=2)], neighbor_order=2, temperature=8.0,
                        implicit=["CenterOfMass", "MomentOfInertia"])
     sim = Simulation(model, sampler=sampler, seed=11)
