@@ -15,7 +15,7 @@ def main(args) -> int:
     try:
         model = api.load_model(args.model, args.cc3d_version)
     except ModelErrors as e:
-        print(e.report(), file=sys.stderr)
+        print(e.render(), file=sys.stderr)
         return 1
     except FileNotFoundError as e:
         print(f"error: {e}", file=sys.stderr)
