@@ -92,6 +92,8 @@ class Simulation:
             if term is not None:
                 self.terms.append(term)
         self._build_kernels()
+        # terms with per-MCS work (e.g. FPP records the MCS of link creation)
+        self._before_sweep = [t for t in self.terms if hasattr(t, "before_sweep")]
         self.n_attempts = int(self.lattice.n_sites * potts.flip2dim_ratio)
         self.mcs = 0
         self.stats = SweepStats()
@@ -170,8 +172,22 @@ class Simulation:
 
     # ------------------------------------------------------------------ writes
     def create_cell(self, type_id: int, cell_id: Optional[int] = None, cluster_id: Optional[int] = None) -> int:
+        """A new empty cell (volume 0 until pixels are assigned).  Terms holding per-cell
+        arrays are told when the cell table grows (``term.resize(sim)`` → new params)."""
+        cap = self.cells.capacity
         cid = self.cells.create(type_id, cell_id, cluster_id)
+        if self.cells.capacity != cap:
+            self._on_cells_grown()
         return cid
+
+    def _on_cells_grown(self):
+        changed = False
+        for tk in self.term_kernels:
+            if hasattr(tk.owner, "resize"):
+                tk.params = tk.owner.resize(self)
+                changed = True
+        if changed:
+            self.refresh_params()
 
     def set_pixels(self, indices, cell_id: int):
         """Assign ``cell_id`` (0 = Medium) to the flat ``indices`` through the single write path."""
@@ -188,6 +204,8 @@ class Simulation:
     # ------------------------------------------------------------------ sweeps
     def sweep(self) -> SweepStats:
         """One MCS: ``n_attempts`` copy attempts with the chosen sampler."""
+        for t in self._before_sweep:
+            t.before_sweep(self)
         S, TP, A = self.S, self.TP, self.A
         st = np.zeros(4, dtype=np.int64)
         t0 = time.perf_counter()
