@@ -10,6 +10,13 @@ the row's, and a ratio is drawn iff the row's acceptance probability is < 1 (the
 whether we copy (so both lattices stay in step); in addition, whenever the ratio is clearly
 away from the printed probability, ``ratio < P`` must agree with the accepted flag.
 
+A trace covers one or more whole sweeps (cellsort: 1 sweep of 10000 attempts; amoebae_2D:
+41 sweeps; FocalPointPlasticity: 12), and the replay runs whole sweeps back to back: nothing
+between sweeps consumes the Potts stream, and the last sweep has no energy-evaluated attempt
+after the last row.  In the ConnectivityGlobal scenes a copy that passed the Metropolis test
+can still be vetoed by the hard constraint (its "Connectivity" column is non-zero); the ratio
+was drawn all the same.
+
 Only the trace decides acceptance, so this checks the RNG, its 100 warm-up draws, the draw
 order, the neighbour table (2D and 3D order) and the boundary handling, without any energy.
 The tiny PIF reader and XML reading below are local to this test on purpose.
