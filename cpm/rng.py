@@ -21,7 +21,9 @@ so the engine can pick the functions of one kind when it generates its kernel:
           Seeding as CompuCell3D does it (``setSeed``): ``idum = -(int)seed`` followed by
           **100 warm-up draws**.  The draw after the warm-up is the first one the Potts
           sweep sees (confirmed by replaying CompuCell3D's recorded traces, see
-          tests/unit/test_site_selection.py).
+          tests/unit/test_site_selection.py).  Always create/seed states with
+          :func:`knuth_new` / :func:`knuth_seed`: the table initialisation happens there,
+          not in the draw (a zero array is not a valid state).
 ``fast``  xoshiro256** seeded by splitmix64 from a 64-bit seed, for the non-exact
           (boundary) sampler.  State: ``np.uint64[4]``.
 
@@ -219,9 +221,12 @@ def _knuth_init(state):
 
 @njit(cache=True)
 def knuth_next_raw(state):
-    """Next raw value in [0, 1e9) of the subtractive generator (initialises when needed)."""
-    if state[_KN_IDUM] < 0 or state[_KN_IFF] == 0:
-        _knuth_init(state)
+    """Next raw value in [0, 1e9) of the subtractive generator.
+
+    The state must come from :func:`knuth_new` / :func:`knuth_seed` (they perform
+    CompuCell3D's lazy "initialise on the first draw after seeding" eagerly, which keeps
+    this hot path free of the check).
+    """
     inext = state[_KN_INEXT] + 1
     if inext == 56:
         inext = 1
@@ -261,12 +266,15 @@ def knuth_integer(state, a, b):
 
 
 @njit(cache=True)
-def knuth_seed(state, seed):
+def knuth_seed(state, seed, warmup=KNUTH_WARMUP):
     """CompuCell3D ``RandomNumberGeneratorLegacy::setSeed(seed)`` on an existing state.
 
-    ``idum = -(int)seed`` (32-bit wrap), then 100 draws.  A negative ``idum`` restarts the
-    stream; a non-negative one (seed 0 or >= 2**31 + 1) restarts it only if the state was
-    never initialised, exactly like CompuCell3D's static state.
+    ``idum = -(int)seed`` (32-bit wrap), then ``warmup`` (CompuCell3D: 100) draws.  CompuCell3D
+    initialises the table on the first draw after seeding when ``idum < 0`` or when the
+    (static) table was never initialised; we do that initialisation here, before the
+    warm-up, which is equivalent.  So seed 0 or a seed >= 2**31 + 1 (``idum >= 0``) restarts
+    the stream only if the state was never initialised, exactly like CompuCell3D's static
+    state.  ``warmup`` other than 100 exists for tests only.
     """
     s = np.int64(seed) & np.int64(0xFFFFFFFF)
     if s >= np.int64(2147483648):
@@ -275,7 +283,9 @@ def knuth_seed(state, seed):
     if idum == np.int64(2147483648):  # -(INT_MIN) wraps to INT_MIN
         idum = np.int64(-2147483648)
     state[_KN_IDUM] = idum
-    for _ in range(KNUTH_WARMUP):
+    if idum < 0 or state[_KN_IFF] == 0:
+        _knuth_init(state)
+    for _ in range(warmup):
         knuth_next_raw(state)
 
 

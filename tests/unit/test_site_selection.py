@@ -35,7 +35,7 @@ import pytest
 from numba import njit
 
 from cpm.neighbors import neighbor_index, offsets, order_for_distance
-from cpm.rng import KNUTH_STATE_SIZE, knuth_integer, knuth_new, knuth_ratio
+from cpm.rng import KNUTH_STATE_SIZE, knuth_integer, knuth_new, knuth_ratio, knuth_seed
 
 CONF = "/work/shared/cc3d-conformance"
 
@@ -240,7 +240,7 @@ def _run(name, *, warmup=True, with_z=True):
         state = knuth_new(sc["seed"])
     else:
         state = np.zeros(KNUTH_STATE_SIZE, dtype=np.int64)
-        state[58] = -sc["seed"]  # idum = -seed: initialise on the first draw, no warm-up
+        knuth_seed(state, sc["seed"], 0)  # seeded, but no warm-up draws
     n_attempts = int(nx * ny * nz * sc["ratio"])
     res = replay(state, sc["grid"].copy(), sc["cell_type"], sc["frozen_type"], offs,
                  nx, ny, nz, px, py, pz, n_attempts, 10_000, *trace)
