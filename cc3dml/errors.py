@@ -30,15 +30,24 @@ NOT_IMPLEMENTED = "not_implemented"
 
 
 def suggest(name: str, candidates: Iterable[str], n: int = 3, cutoff: float = 0.6) -> list[str]:
-    """Close matches of ``name`` among ``candidates`` (case-insensitive), best first."""
+    """Close matches of ``name`` among ``candidates`` (case-insensitive), best first.
+
+    Only matches nearly as good as the best one are kept, so a clear typo gets one answer.
+    """
     cands = [c for c in dict.fromkeys(candidates) if c is not None]
     if not name or not cands:
         return []
-    lower = {}
+    key = name.lower()
+    scored = []
     for c in cands:
-        lower.setdefault(c.lower(), c)
-    hits = difflib.get_close_matches(name.lower(), list(lower), n=n, cutoff=cutoff)
-    return [lower[h] for h in hits]
+        r = difflib.SequenceMatcher(None, key, c.lower()).ratio()
+        if r >= cutoff:
+            scored.append((r, c))
+    if not scored:
+        return []
+    scored.sort(key=lambda t: -t[0])
+    best = scored[0][0]
+    return [c for r, c in scored if r >= best - 0.08][:n]
 
 
 def did_you_mean(name: str, candidates: Iterable[str], what: str = "") -> Optional[str]:

@@ -40,7 +40,7 @@ def parse_bytes(data: Union[bytes, str], source: Optional[str]) -> tuple[Optiona
     except etree.XMLSyntaxError as e:
         errs: list[ModelError] = []
         seen = set()
-        for entry in e.error_log:
+        for entry in parser.error_log:
             if entry.level < etree.ErrorLevels.ERROR:
                 continue
             key = (entry.line, entry.message)

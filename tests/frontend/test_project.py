@@ -76,9 +76,8 @@ def test_project_without_xml_script(tmp_path):
     with pytest.raises(ModelErrors) as ei:
         load_model(p)
     assert ei.value.messages() == [
-        f"{p}:/Simulation: the project has no XMLScript, so the model XML must come from its Python script "
-        f"(hint: run the project through the Python API, or pass xml= to load_model)"
-        .replace(f"{p}:/Simulation", f"{p}: /Simulation")]
+        f"{p}: /Simulation: the project has no XMLScript, so the model XML must come from its Python script "
+        f"(hint: run the project through the Python API, or pass xml= to load_model)"]
     # the caller (Python API) supplies the XML, built with ElementCC3D
     root = ElementCC3D("CompuCell3D")
     potts = root.ElementCC3D("Potts")

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 from cc3dml import ElementCC3D, ModelErrors, parse_element
 
@@ -79,4 +80,5 @@ def test_frontend_does_not_import_numba():
     code = ("import sys, cc3dml, cc3dml.parse; cc3dml.parse_xml_string('<CompuCell3D><Potts><Dimensions "
             "x=\"3\" y=\"3\" z=\"1\"/></Potts></CompuCell3D>'); from cc3dml.plugins import registry; "
             "registry.lookup('Plugin', 'Volume'); assert 'numba' not in sys.modules, 'numba imported'")
-    subprocess.run([sys.executable, "-c", code], check=True)
+    repo = Path(__file__).resolve().parents[2]
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=repo)
