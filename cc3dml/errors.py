@@ -107,6 +107,10 @@ class ModelErrors(Exception):
         self.source = source
         super().__init__(self.render())
 
+    def __reduce__(self):
+        # picklable (e.g. across worker processes); the partial spec holds lxml objects: dropped
+        return (ModelErrors, (self.errors, self.warnings, None, self.source))
+
     # -- classification -------------------------------------------------------------
     @property
     def not_implemented(self) -> list[str]:

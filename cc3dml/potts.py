@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Optional
 
-from .context import ParseContext, element_children
+from .context import ParseContext
 from .errors import did_you_mean
 from .spec import PottsSpec
 
@@ -253,4 +253,4 @@ def parse_metadata(el, ctx: ParseContext, potts: Optional[PottsSpec]) -> None:
             potts.debug_output_frequency = v
 
 
-__all__ = ["parse_potts", "parse_metadata", "element_children"]
+__all__ = ["parse_potts", "parse_metadata"]

@@ -92,3 +92,22 @@ NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "SteadyStateDiffusionSolver2D": "SteadyStateDiffusionSolver2D",
     "TubeInitializer": "TubeInitializer",
 }
+
+# Plugins CompuCell3D loads in a plugin's init (``pluginManager.get`` in its ``init``), for
+# the plugins above that are expected to get a parser soon.  A parser added for one of
+# them must declare the same ``requires`` (tests/frontend/test_plugins.py checks every
+# registered parser against this table), so ModelSpec.implicit/load_order stay right.
+EXPECTED_REQUIRES: dict[str, tuple[str, ...]] = {
+    "Volume": ("VolumeTracker",),
+    "Surface": ("SurfaceTracker",),
+    "CenterOfMass": ("VolumeTracker",),
+    "MomentOfInertia": ("CenterOfMass",),
+    "Secretion": ("CenterOfMass",),
+    "FocalPointPlasticity": ("CenterOfMass",),
+    "ExternalPotential": ("CenterOfMass",),
+    "LengthConstraint": ("MomentOfInertia",),      # which loads CenterOfMass, which loads VolumeTracker
+    "Chemotaxis": ("CenterOfMass",),
+    "Connectivity": (),
+    "ConnectivityGlobal": (),
+    "Contact": (),
+}

@@ -44,6 +44,18 @@ def _load() -> dict[str, dict[str, ElementParser]]:
     return _BY_KIND
 
 
+def register(parser: ElementParser, replace: bool = False) -> None:
+    """Add a parser at run time (normally parsers are listed in MODULES)."""
+    table = _load()[parser.kind]
+    for n in parser.names:
+        if n in table and not replace:
+            raise ValueError(f"{parser.kind} {n!r} already has a parser")
+    for n in parser.names:
+        table[n] = parser
+    if parser.kind == PLUGIN:
+        _CANONICAL[parser.name] = parser
+
+
 def lookup(kind: str, name: str) -> Optional[ElementParser]:
     """The parser for ``<Plugin Name=name>`` (kind "Plugin") or ``<Steppable Type=name>``."""
     return _load()[kind].get(name)
@@ -59,7 +71,10 @@ def implemented(kind: str) -> list[str]:
 
 
 def not_implemented(kind: str) -> dict[str, str]:
-    return NOT_IMPLEMENTED_PLUGINS if kind == PLUGIN else NOT_IMPLEMENTED_STEPPABLES
+    """Known CompuCell3D names without a parser (name -> feature reported)."""
+    table = NOT_IMPLEMENTED_PLUGINS if kind == PLUGIN else NOT_IMPLEMENTED_STEPPABLES
+    have = _load()[kind]
+    return {k: v for k, v in table.items() if k not in have}
 
 
 def all_known(kind: str) -> list[str]:

@@ -30,5 +30,5 @@ def deps(params):
     return ("CenterOfMass",), tuple(extra)
 
 
-PARSERS = [ElementParser(name="Secretion", parse=parse, deps=deps,
+PARSERS = [ElementParser(name="Secretion", parse=parse, deps=deps, requires=("CenterOfMass",),
                          summary="per-cell secretion hooks (no fields)")]

@@ -107,3 +107,10 @@ def test_allow_not_implemented_returns_partial_spec():
     assert [p.name for p in m.plugins] == ["CellType", "Volume"]
     assert any("plugin Connectivity is a CompuCell3D plugin that is not implemented yet (skipped)" in w
                for w in m.warnings)
+
+
+def test_model_errors_pickle():
+    import pickle
+    e = errors(model_xml(body='<Plugin Name="Volum"/><Plugin Name="Chemotaxis"/>'))
+    e2 = pickle.loads(pickle.dumps(e))
+    assert e2.messages() == e.messages() and e2.not_implemented == ["Chemotaxis"] and str(e2) == str(e)

@@ -281,3 +281,30 @@ def test_unknown_plugin_child_warns():
     assert m.plugin("Volume").params.mode == "by_cell"
     assert m.warnings == ["model.xml:10: /CompuCell3D/Plugin[@Name='Volume']/TargetVolum: unknown element "
                           "<TargetVolum> in the Volume plugin is ignored (hint: did you mean 'TargetVolume'?)"]
+
+
+def test_registered_parsers_declare_cc3d_dependencies():
+    from cc3dml.plugins.known import EXPECTED_REQUIRES
+    for name, expected in EXPECTED_REQUIRES.items():
+        parser = registry.plugin_by_canonical(name)
+        if parser is not None:
+            assert parser.requires == expected == parser.dependencies(None)[0], name
+
+
+def test_adding_a_parser_is_one_registration(monkeypatch):
+    """What a new plugin module does: declare an ElementParser; the registry does the rest."""
+    from cc3dml.plugins.base import ElementParser
+    monkeypatch.setattr(registry, "_BY_KIND", {k: dict(v) for k, v in registry._load().items()})
+    monkeypatch.setattr(registry, "_CANONICAL", dict(registry._CANONICAL))
+    xml = model_xml(body='<Plugin Name="ExternalPotential"><Lambda x="-1" y="0" z="0"/></Plugin>')
+    assert errors(xml).not_implemented == ["ExternalPotential"]
+
+    def parse_ep(el, ctx):
+        lam = ctx.first(el, "Lambda")
+        return tuple(ctx.float_attr(lam, a) for a in "xyz")
+
+    registry.register(ElementParser(name="ExternalPotential", parse=parse_ep, requires=("CenterOfMass",)))
+    m = parse(xml)
+    assert m.plugin("ExternalPotential").params == (-1.0, 0.0, 0.0)
+    assert m.implicit == ["VolumeTracker", "CenterOfMass"]
+    assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "ExternalPotential"]
