@@ -33,6 +33,8 @@ import math
 import numpy as np
 from numba import njit
 
+from cpm.kernels.jit import hot
+
 __all__ = [
     "offsets", "shell_distances", "shell_sizes", "order_for_distance",
     "max_neighbor_index", "max_index_for_distance", "ring8_2d", "face_offsets",
@@ -385,7 +387,7 @@ def flat_index(x, y, z, nx, ny):
     return np.int64(x) + np.int64(nx) * (np.int64(y) + np.int64(ny) * np.int64(z))
 
 
-@njit(cache=True)
+@hot
 def neighbor_index(x, y, z, dx, dy, dz, nx, ny, nz, px, py, pz):
     """Flat index of (x+dx, y+dy, z+dz), wrapped on axes whose flag p* is true; -1 when the
     position falls outside a NoFlux axis.  All arithmetic in int64."""

@@ -57,6 +57,8 @@ import math
 import numpy as np
 from numba import njit
 
+from cpm.kernels.jit import hot
+
 __all__ = [
     "MT_STATE_SIZE", "KNUTH_STATE_SIZE", "FAST_STATE_SIZE",
     "mt_new", "mt_seed", "mt_next_u32", "mt_ratio", "mt_integer",
@@ -159,7 +161,7 @@ def _mt_twist(state):
     state[MT_N] = np.uint32(0)
 
 
-@njit(cache=True)
+@hot
 def mt_next_u32(state):
     """Next 32-bit output (``np.uint32``) of the MT19937 stream."""
     if state[MT_N] >= MT_N:
@@ -174,13 +176,13 @@ def mt_next_u32(state):
     return np.uint32(y & _M32)
 
 
-@njit(cache=True)
+@hot
 def mt_ratio(state):
     """CompuCell3D MersenneTwister ``getRatio``: ``u32 / 4294967295.0`` in [0, 1] inclusive."""
     return np.float64(mt_next_u32(state)) / _MT_RANGE
 
 
-@njit(cache=True)
+@hot
 def mt_integer(state, a, b):
     """CompuCell3D ``getInteger(a, b)`` on the MT stream, clamped to ``b`` (see module doc)."""
     a = np.int64(a)
@@ -219,7 +221,7 @@ def _knuth_init(state):
     state[_KN_IFF] = 1
 
 
-@njit(cache=True)
+@hot
 def knuth_next_raw(state):
     """Next raw value in [0, 1e9) of the subtractive generator.
 
@@ -242,19 +244,19 @@ def knuth_next_raw(state):
     return mj
 
 
-@njit(cache=True)
+@hot
 def knuth_next_ratio(state):
     """CompuCell3D Legacy ``getRatio``: ``value * 1e-9`` in [0, 1)."""
     return np.float64(knuth_next_raw(state)) * _KN_FAC
 
 
-@njit(cache=True)
+@hot
 def knuth_ratio(state):
     """Same as :func:`knuth_next_ratio` (uniform name for code generation)."""
     return np.float64(knuth_next_raw(state)) * _KN_FAC
 
 
-@njit(cache=True)
+@hot
 def knuth_integer(state, a, b):
     """CompuCell3D ``getInteger(a, b)`` on the Legacy stream (ratio < 1, so never b+1)."""
     a = np.int64(a)
@@ -332,12 +334,12 @@ def fast_new(seed: int) -> np.ndarray:
     return state
 
 
-@njit(cache=True)
+@hot
 def _rotl(x, k):
     return (x << k) | (x >> (np.uint64(64) - k))
 
 
-@njit(cache=True)
+@hot
 def fast_u64(state):
     """Next 64-bit output (``np.uint64``) of xoshiro256**."""
     s0 = state[0]
@@ -359,13 +361,13 @@ def fast_u64(state):
     return result
 
 
-@njit(cache=True)
+@hot
 def fast_ratio(state):
     """Uniform double in [0, 1) with 53 random bits."""
     return np.float64(fast_u64(state) >> np.uint64(11)) * _TWO_M53
 
 
-@njit(cache=True)
+@hot
 def _mul128(a, b):
     """(high, low) 64-bit halves of the 128-bit product of two uint64."""
     a_lo = a & _M32
@@ -382,7 +384,7 @@ def _mul128(a, b):
     return hi, lo
 
 
-@njit(cache=True)
+@hot
 def fast_integer(state, a, b):
     """Exactly uniform integer in [a, b] (Lemire's multiply-high with rejection)."""
     a = np.int64(a)
@@ -398,7 +400,7 @@ def fast_integer(state, a, b):
     return a + np.int64(hi)
 
 
-@njit(cache=True)
+@hot
 def fast_geometric(state, p):
     """Number of failures before the first success, success probability ``p``.
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from cpm.kernels.jit import hot
+
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.base import neighbor_pairs
 from cpm.kernels.compose import TermKernel
@@ -17,7 +19,7 @@ from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
 NAME = "Contact"
 
 
-@njit(cache=True)
+@hot
 def delta(idx, x, y, z, new, old, S, P):
     field = S[0]
     dims = S[1]
@@ -38,9 +40,10 @@ def delta(idx, x, y, z, new, old, S, P):
             continue
         s = field[q]
         ts = ci[s, TYPE]
-        if s != old and not (s != 0 and old != 0 and ci[s, CLUSTER] == co):
+        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
+        if s != old and (cs != co or cs == 0):
             e -= J[to, ts] * w[k]
-        if s != new and not (s != 0 and new != 0 and ci[s, CLUSTER] == cn):
+        if s != new and (cs != cn or cs == 0):
             e += J[tn, ts] * w[k]
     return e
 

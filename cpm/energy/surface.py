@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from cpm.kernels.jit import hot
+
 from cpm.cells import LAMBDA_SURFACE, SURFACE, TARGET_SURFACE, TYPE
 from cpm.kernels.compose import TermKernel
 from cpm.neighbors import neighbor_index
@@ -19,7 +21,7 @@ from cpm.energy.base import surfaces_from_lattice
 NAME = "Surface"
 
 
-@njit(cache=True, inline="always")
+@hot
 def _dsurf(x, y, z, new, old, S):
     field = S[0]
     dims = S[1]
@@ -38,13 +40,13 @@ def _dsurf(x, y, z, new, old, S):
     return dsn, dso
 
 
-@njit(cache=True, inline="always")
+@hot
 def _side(lam, S0, dS, target, scale):
     d = scale * dS
     return lam * (d * d + 2.0 * d * (scale * S0 - abs(target)))
 
 
-@njit(cache=True)
+@hot
 def delta_global(idx, x, y, z, new, old, S, P):
     ci = S[3]
     g = P[0]
@@ -57,7 +59,7 @@ def delta_global(idx, x, y, z, new, old, S, P):
     return e
 
 
-@njit(cache=True)
+@hot
 def delta_by_type(idx, x, y, z, new, old, S, P):
     ci = S[3]
     g = P[0]
@@ -74,7 +76,7 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
     return e
 
 
-@njit(cache=True)
+@hot
 def delta_by_cell(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cp = S[5]

@@ -143,6 +143,11 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
 
     # set_pixel: the single write path
     b = ["def set_pixel(idx, new, S, TP):",
+         "    nx = S[1][0]",
+         "    ny = S[1][1]",
+         "    set_pixel_at(idx, idx % nx, (idx // nx) % ny, idx // (nx * ny), new, S, TP)",
+         "",
+         "def set_pixel_at(idx, x, y, z, new, S, TP):",
          "    field = S[0]",
          "    old = field[idx]",
          "    if old == new:",
@@ -153,10 +158,7 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
          "    cf = S[4]",
          "    nx = dims[0]",
          "    ny = dims[1]",
-         "    nz = dims[2]",
-         "    x = idx % nx",
-         "    y = (idx // nx) % ny",
-         "    z = idx // (nx * ny)"]
+         "    nz = dims[2]"]
     if "surface" in trackers:
         b += ["    so = S[12]",
               "    dsn = 0",
@@ -204,9 +206,9 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
     lines.append(inspect.getsource(metropolis))
     lines.append("")
     lines.append(f"_jit = numba.njit({JIT_OPTIONS})")
-    for fn in ("cell_temperature", "effective_temperature", "acceptance", "copy_target", "evaluate",
-               "delta_energy", "constraint_energy", "set_pixel", "sweep_exact", "sweep_boundary",
-               "set_pixels", "rebuild_boundary", "boundary_update", "boundary_membership"):
+    for fn in ("cell_temperature", "effective_temperature", "acceptance", "copy_target", "evaluate_at",
+               "evaluate", "delta_energy", "constraint_energy", "set_pixel_at", "set_pixel", "boundary_update",
+               "boundary_membership", "sweep_exact", "sweep_boundary", "set_pixels", "rebuild_boundary"):
         lines.append(f"{fn} = _jit({fn})")
     if not fgeo:
         lines.append("rng_geometric = _jit(rng_geometric)")
@@ -215,7 +217,7 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
 
 def _fingerprint(terms: list[TermKernel]) -> str:
     h = hashlib.sha256()
-    deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass",
+    deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
             "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose"}
     deps |= {t.module for t in terms}
     for d in sorted(deps):

@@ -27,7 +27,7 @@ Acceptance tuple A: (acc float64[5] = T_global, offset, k_boltzmann, acceptance 
 temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
-# delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, rng_integer, rng_ratio, rng_geometric,
+# delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric,
 # neighbor_index, exp, inf, TYPE, FLUCT
 
 
@@ -81,31 +81,45 @@ def acceptance(dE, T, A):
     return exp(-(dE - offset) / (acc[2] * T))
 
 
-def copy_target(src, k, S):
-    """Flat index of the k-th copy neighbour of src, or -1 outside a NoFlux axis."""
+def copy_target(x, y, z, k, S):
+    """(flat index, x, y, z) of the k-th copy neighbour of (x, y, z); index -1 outside a NoFlux axis."""
     dims = S[1]
     per = S[2]
     off = S[6]
     nx = dims[0]
     ny = dims[1]
-    x = src % nx
-    y = (src // nx) % ny
-    z = src // (nx * ny)
-    return neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2],
-                          nx, ny, dims[2], per[0], per[1], per[2])
+    nz = dims[2]
+    tx = x + off[k, 0]
+    ty = y + off[k, 1]
+    tz = z + off[k, 2]
+    if tx < 0 or tx >= nx:
+        if per[0] == 0:
+            return -1, tx, ty, tz
+        tx = tx % nx
+    if ty < 0 or ty >= ny:
+        if per[1] == 0:
+            return -1, tx, ty, tz
+        ty = ty % ny
+    if tz < 0 or tz >= nz:
+        if per[2] == 0:
+            return -1, tx, ty, tz
+        tz = tz % nz
+    return tx + nx * (ty + ny * tz), tx, ty, tz
 
 
-def evaluate(tgt, new, old, S, TP, A, out):
-    """ΔE, T and P of copying ``new`` onto ``tgt`` (currently ``old``)."""
-    dims = S[1]
-    nx = dims[0]
-    ny = dims[1]
-    x = tgt % nx
-    y = (tgt // nx) % ny
-    z = tgt // (nx * ny)
+def evaluate_at(tgt, x, y, z, new, old, S, TP, A, out):
+    """ΔE, T and P of copying ``new`` onto ``tgt`` = (x, y, z) (currently ``old``)."""
     dE = delta_energy(tgt, x, y, z, new, old, S, TP, out)
     T = effective_temperature(new, old, S[3], S[4], A)
     return dE, T, acceptance(dE, T, A)
+
+
+def evaluate(tgt, new, old, S, TP, A, out):
+    """``evaluate_at`` for a flat index (Python callers: replay, tests)."""
+    dims = S[1]
+    nx = dims[0]
+    ny = dims[1]
+    return evaluate_at(tgt, tgt % nx, (tgt // nx) % ny, tgt // (nx * ny), new, old, S, TP, A, out)
 
 
 def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
@@ -141,7 +155,7 @@ def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
         if new != 0 and frozen[ci[new, TYPE]] != 0:
             continue
         k = rng_integer(rng, 0, nk - 1)
-        tgt = copy_target(src, k, S)
+        tgt, tx, ty, tz = copy_target(x, y, z, k, S)
         if tgt < 0:
             continue
         old = field[tgt]
@@ -149,7 +163,7 @@ def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
             continue
         if old != 0 and frozen[ci[old, TYPE]] != 0:
             continue
-        dE, T, P = evaluate(tgt, new, old, S, TP, A, out)
+        dE, T, P = evaluate_at(tgt, tx, ty, tz, new, old, S, TP, A, out)
         stats[1] += 1
         ok = P >= 1.0
         if not ok:
@@ -161,9 +175,9 @@ def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
                 ok = False
         if cap > 0:
             r = trace[rows]
-            r[0] = tgt % nx
-            r[1] = (tgt // nx) % ny
-            r[2] = tgt // (nx * ny)
+            r[0] = tx
+            r[1] = ty
+            r[2] = tz
             r[3] = x
             r[4] = y
             r[5] = z
@@ -175,7 +189,7 @@ def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
             r[9 + nterm] = ce
             rows += 1
         if ok:
-            set_pixel(tgt, new, S, TP)
+            set_pixel_at(tgt, tx, ty, tz, new, S, TP)
             stats[0] += 1
     stats[2] += rows
     return n_attempts
@@ -198,6 +212,9 @@ def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     blist = S[10]
     bsize = S[11]
     n_sites = field.shape[0]
+    nx = S[1][0]
+    ny = S[1][1]
+    nxy = nx * ny
     remaining = n_attempts
     while True:
         nb = bsize[0]
@@ -212,7 +229,11 @@ def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
         new = field[src]
         if new != 0 and frozen[ci[new, TYPE]] != 0:
             continue
-        tgt = copy_target(src, rng_integer(rng, 0, nk - 1), S)
+        k = rng_integer(rng, 0, nk - 1)
+        x = src % nx
+        y = (src // nx) % ny
+        z = src // nxy
+        tgt, tx, ty, tz = copy_target(x, y, z, k, S)
         if tgt < 0:
             continue
         old = field[tgt]
@@ -220,7 +241,7 @@ def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
             continue
         if old != 0 and frozen[ci[old, TYPE]] != 0:
             continue
-        dE, T, P = evaluate(tgt, new, old, S, TP, A, out)
+        dE, T, P = evaluate_at(tgt, tx, ty, tz, new, old, S, TP, A, out)
         stats[1] += 1
         ok = P >= 1.0
         if not ok:
@@ -228,7 +249,7 @@ def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
         if HAS_CONSTRAINT and ok:
             ok = constraint_energy(tgt, new, old, S, TP) == 0.0
         if ok:
-            set_pixel(tgt, new, S, TP)
+            set_pixel_at(tgt, tx, ty, tz, new, S, TP)
             stats[0] += 1
     return n_attempts
 

@@ -9,8 +9,10 @@ runs first).
 """
 from numba import njit
 
+from cpm.kernels.jit import hot
 
-@njit(cache=True, inline="always")
+
+@hot
 def _wrap(pp, n):
     if pp < 0.0:
         return pp + n
@@ -19,7 +21,7 @@ def _wrap(pp, n):
     return pp
 
 
-@njit(cache=True, inline="always")
+@hot
 def _keep_in_box(v, V, n):
     if v / V < 0.0:
         return v + n * V
@@ -28,7 +30,7 @@ def _keep_in_box(v, V, n):
     return v
 
 
-@njit(cache=True)
+@hot
 def com_gain(cf, c, col, p, V, n, periodic):
     if periodic == 0:
         cf[c, col] += p
@@ -41,7 +43,7 @@ def com_gain(cf, c, col, p, V, n, periodic):
     cf[c, col] = _keep_in_box((cf[c, col] - s * vb) + pp + s * V, V, n)
 
 
-@njit(cache=True)
+@hot
 def com_lose(cf, c, col, p, V, n, periodic):
     if periodic == 0:
         cf[c, col] -= p

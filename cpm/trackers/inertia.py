@@ -7,10 +7,12 @@ derive the tensor on demand (``tensor``), which equals CompuCell3D's to rounding
 import numpy as np
 from numba import njit
 
+from cpm.kernels.jit import hot
+
 from cpm.cells import SX, SY, SZ, SXX, SYY, SZZ, SXY, SXZ, SYZ, VOLUME
 
 
-@njit(cache=True)
+@hot
 def inertia_change(ci, c, x, y, z, sign):
     ci[c, SX] += sign * x
     ci[c, SY] += sign * y
@@ -23,7 +25,7 @@ def inertia_change(ci, c, x, y, z, sign):
     ci[c, SYZ] += sign * y * z
 
 
-@njit(cache=True)
+@hot
 def tensor_from_sums(V, sx, sy, sz, sxx, syy, szz, sxy, sxz, syz):
     """(Ixx, Iyy, Izz, Ixy, Ixz, Iyz) with CompuCell3D's sign convention Ixy = -Σ(x-x̄)(y-ȳ)."""
     if V <= 0:
