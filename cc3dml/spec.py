@@ -232,3 +232,67 @@ class ModelSpec:
     @property
     def type_names(self) -> dict[int, str]:
         return {t.id: t.name for t in self.cell_types}
+
+
+# ---------------------------------------------------------------- LengthConstraint, Connectivity,
+# ConnectivityGlobal, ExternalPotential, BoundaryPixelTracker (appended)
+@dataclass
+class LengthConstraintParams:
+    """<LengthEnergyParameters CellType TargetLength LambdaLength [MinorTargetLength]/> rows.
+
+    Per-cell values (setLengthConstraintData) win whenever the cell's lambda is non-zero."""
+    by_type: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # type -> (target, lambda, minor)
+
+
+@dataclass
+class ConnectivityParams:
+    """The 2D local Connectivity energy: <Penalty> (required before CompuCell3D 4.7, ignored from 4.7)."""
+    penalty: Optional[float] = None
+    override: Optional[float] = None           # explicit penalty (API/CLI): wins over the version rule
+
+
+@dataclass
+class ConnectivityGlobalParams:
+    """Hard connectivity constraint.  ``by_type``: type -> |Penalty| (ConnectivityOn gives 1.0);
+    a non-zero entry switches the constraint on for that type (per-cell ``connectivityOn`` too)."""
+    fast: bool = False                         # <FastAlgorithm/>: local check around the pixel
+    by_type: dict[int, float] = field(default_factory=dict)
+    do_not_precheck: bool = False              # <DoNotPrecheckConnectivity/> (legacy algorithm only)
+
+
+@dataclass
+class ExternalPotentialParams:
+    mode: str = "by_cell"                      # "global" | "by_type" | "by_cell"
+    algorithm: str = "PixelBased"              # "PixelBased" | "CenterOfMassBased"
+    lambda_: tuple[float, float, float] = (0.0, 0.0, 0.0)                   # global mode
+    by_type: dict[int, tuple[float, float, float]] = field(default_factory=dict)
+
+
+@dataclass
+class BoundaryPixelTrackerParams:
+    neighbor_order: int = 1
+    depth: Optional[float] = None              # <Depth> (wins over NeighborOrder in CompuCell3D)
+    extra_orders: tuple[int, ...] = ()         # <ExtraBoundary NeighborOrder=.../>
+
+
+# ---------------------------------------------------------------- FocalPointPlasticity (§4.5)
+@dataclass
+class FPPPairParams:
+    """One ``<Parameters>``/``<InternalParameters Type1= Type2=>`` entry (CompuCell3D stores them as float32)."""
+    lambda_: float = 0.0                       # <Lambda>
+    activation_energy: float = 0.0             # <ActivationEnergy>
+    target_distance: float = 0.0               # <TargetDistance>
+    max_distance: float = 100000.0             # <MaxDistance>
+    max_junctions: int = 0                     # <MaxNumberOfJunctions> (its NeighborOrder attribute is ignored)
+
+
+@dataclass
+class FocalPointPlasticityParams:
+    local: bool = False                        # <Local/>: energy from per-link λ, L0
+    neighbor_order: int = 1                    # plugin-level <NeighborOrder>: shell scanned for partners
+    pairs: dict[tuple[int, int], FPPPairParams] = field(default_factory=dict)           # symmetric
+    internal_pairs: dict[tuple[int, int], FPPPairParams] = field(default_factory=dict)  # same cluster, symmetric
+    max_total_links: dict[int, int] = field(default_factory=dict)            # <MaxTotalNumberOfLinks CellType=>
+    internal_max_total_links: dict[int, int] = field(default_factory=dict)   # <InternalMaxTotalNumberOfLinks>
+    law_expression: Optional[str] = None       # <LinkConstituentLaw><Expression> (variables Lambda, Length, TargetLength)
+    law_variables: dict[str, float] = field(default_factory=dict)            # its <Variable Name= Value=/>

@@ -14,10 +14,6 @@ from __future__ import annotations
 NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     # used by the protocell model: parsers to come
     "FocalPointPlasticity": "FocalPointPlasticity",
-    "LengthConstraint": "LengthConstraint",
-    "LengthConstraintLocalFlex": "LengthConstraint",
-    "Connectivity": "Connectivity",
-    "ExternalPotential": "ExternalPotential",
     # the rest of CompuCell3D
     "AdhesionFlex": "AdhesionFlex",
     "BoundaryMonitor": "BoundaryMonitor",
@@ -28,7 +24,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "ChemotaxisDicty": "ChemotaxisDicty",
     "ClusterSurface": "ClusterSurface",
     "ClusterSurfaceTracker": "ClusterSurfaceTracker",
-    "ConnectivityGlobal": "ConnectivityGlobal",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
     "ContactCompartment": "ContactCompartment",
     "ContactInternal": "ContactInternal",

@@ -21,6 +21,9 @@ MODULES: tuple[str, ...] = (
     "pif_initializer",
     "uniform_initializer",
     "blob_initializer",
+    "length_constraint",
+    "connectivity",
+    "external_potential",
 )
 
 _BY_KIND: Optional[dict[str, dict[str, ElementParser]]] = None

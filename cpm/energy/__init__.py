@@ -22,10 +22,37 @@ def _contact(p, sim):
     return ContactTerm(p.params, sim.n_types, column=p.xml_name or "Contact")
 
 
+def _length_constraint(p, sim):
+    from cpm.energy.length_constraint import NAME, LengthConstraintTerm
+    column = p.xml_name if p.xml_name == "LengthConstraintLocalFlex" else NAME
+    return LengthConstraintTerm(p.params, sim.n_types, sim.lattice.dims,
+                                float32=sim.semantics.length_constraint_float32, column=column, sim=sim)
+
+
+def _connectivity(p, sim):
+    from cpm.energy.connectivity import ConnectivityTerm
+    return ConnectivityTerm(p.params, sim.lattice.dims, sim.semantics.connectivity_fixed_penalty,
+                            penalty=getattr(p.params, "override", None))
+
+
+def _connectivity_global(p, sim):
+    from cpm.energy.connectivity_global import ConnectivityGlobalTerm
+    return ConnectivityGlobalTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.n_sites)
+
+
+def _external_potential(p, sim):
+    from cpm.energy.external_potential import ExternalPotentialTerm
+    return ExternalPotentialTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.periodic_arr)
+
+
 TERMS = {
     "Volume": _volume,
     "Surface": _surface,
     "Contact": _contact,
+    "LengthConstraint": _length_constraint,
+    "Connectivity": _connectivity,
+    "ConnectivityGlobal": _connectivity_global,
+    "ExternalPotential": _external_potential,
 }
 
 

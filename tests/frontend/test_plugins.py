@@ -270,9 +270,11 @@ def test_registry_and_known_list_do_not_overlap():
     assert not set(registry.implemented("Plugin")) & set(NOT_IMPLEMENTED_PLUGINS)
     assert not set(registry.implemented("Steppable")) & set(NOT_IMPLEMENTED_STEPPABLES)
     for name in ["Volume", "Surface", "Contact", "CellType", "CenterOfMass", "VolumeTracker", "SurfaceTracker",
-                 "NeighborTracker", "PixelTracker", "BoundaryPixelTracker", "MomentOfInertia", "Secretion"]:
+                 "NeighborTracker", "PixelTracker", "BoundaryPixelTracker", "MomentOfInertia", "Secretion",
+                 "LengthConstraint", "LengthConstraintLocalFlex", "Connectivity", "ConnectivityGlobal",
+                 "ExternalPotential"]:
         assert registry.lookup("Plugin", name) is not None
-    for name in ["FocalPointPlasticity", "LengthConstraint", "Connectivity", "ExternalPotential"]:
+    for name in ["FocalPointPlasticity"]:
         assert name in NOT_IMPLEMENTED_PLUGINS
 
 
@@ -296,15 +298,15 @@ def test_adding_a_parser_is_one_registration(monkeypatch):
     from cc3dml.plugins.base import ElementParser
     monkeypatch.setattr(registry, "_BY_KIND", {k: dict(v) for k, v in registry._load().items()})
     monkeypatch.setattr(registry, "_CANONICAL", dict(registry._CANONICAL))
-    xml = model_xml(body='<Plugin Name="ExternalPotential"><Lambda x="-1" y="0" z="0"/></Plugin>')
-    assert errors(xml).not_implemented == ["ExternalPotential"]
+    xml = model_xml(body='<Plugin Name="Viscosity"><Lambda x="-1" y="0" z="0"/></Plugin>')
+    assert errors(xml).not_implemented == ["Viscosity"]
 
     def parse_ep(el, ctx):
         lam = ctx.first(el, "Lambda")
         return tuple(ctx.float_attr(lam, a) for a in "xyz")
 
-    registry.register(ElementParser(name="ExternalPotential", parse=parse_ep, requires=("CenterOfMass",)))
+    registry.register(ElementParser(name="Viscosity", parse=parse_ep, requires=("CenterOfMass",)))
     m = parse(xml)
-    assert m.plugin("ExternalPotential").params == (-1.0, 0.0, 0.0)
+    assert m.plugin("Viscosity").params == (-1.0, 0.0, 0.0)
     assert m.implicit == ["VolumeTracker", "CenterOfMass"]
-    assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "ExternalPotential"]
+    assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "Viscosity"]

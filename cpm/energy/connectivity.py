@@ -1,0 +1,128 @@
+"""Connectivity (2D, local): a soft penalty against locally splitting a cell (cc3d-semantics §4.7).
+
+An ordinary energy term (CSV column "Connectivity").  For the copy tgt: old → new:
+
+- old is Medium → 0;
+- rule 1: no 1st-order neighbour of tgt (NoFlux-invalid ones skipped) belongs to new →
+  penalty;
+- rule 2: walk the 8 pixels around tgt in CompuCell3D's ring order (for z = 1:
+  (0,−1) (−1,−1) (−1,0) (−1,+1) (0,+1) (+1,+1) (+1,0) (+1,−1); the same ring in the y–z or
+  x–z plane when x = 1 or y = 1) and count the i in 0..7 with
+  (σ(n_i) == old or σ(n_{i+1}) == old) and σ(n_i) ≠ σ(n_{i+1}); the copy costs nothing iff
+  the count is exactly 2 (old's ring pixels form one contiguous arc), else penalty.
+  A ring position outside a NoFlux lattice keeps CompuCell3D's default point (0,0,0), so
+  the cell at the origin is read there (a CompuCell3D quirk at the edges, reproduced).
+
+The penalty is the XML ``<Penalty>`` for projects of CompuCell3D < 4.7 and the constant 64
+from 4.7 on (``Semantics.connectivity_fixed_penalty``); ``ConnectivityTerm(penalty=...)``
+or ``set_penalty`` overrides either at any time (no recompilation).  The plugin exists only
+for 2D lattices: one dimension must be 1.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from cpm.kernels.compose import TermKernel
+from cpm.neighbors import neighbor_index
+from cpm.neighbors import offsets as neighbor_offsets
+
+NAME = "Connectivity"
+FIXED_PENALTY = 64.0
+
+# ring offsets in CompuCell3D's order for each flat axis (the axis of size 1)
+_RINGS = {
+    2: [(0, -1, 0), (-1, -1, 0), (-1, 0, 0), (-1, 1, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0), (1, -1, 0)],
+    1: [(0, 0, -1), (-1, 0, -1), (-1, 0, 0), (-1, 0, 1), (0, 0, 1), (1, 0, 1), (1, 0, 0), (1, 0, -1)],
+    0: [(0, 0, -1), (0, -1, -1), (0, -1, 0), (0, -1, 1), (0, 0, 1), (0, 1, 1), (0, 1, 0), (0, 1, -1)],
+}
+
+
+def ring_offsets(dims) -> np.ndarray:
+    """The 8-ring in CompuCell3D's order for a 2D lattice (raises for 3D)."""
+    nx, ny, nz = dims
+    if nx > 1 and ny > 1 and nz > 1:
+        raise ValueError(f"the Connectivity plugin works only on 2D lattices (one dimension equal to 1); "
+                         f"this lattice is {nx}x{ny}x{nz}. Use ConnectivityGlobal in 3D")
+    # CompuCell3D tests x == 1, then y == 1, then z == 1, each overwriting the previous choice
+    axis = 2 if nz == 1 else (1 if ny == 1 else 0)
+    return np.array(_RINGS[axis], dtype=np.int64)
+
+
+@njit(cache=True)
+def ring_cells(x, y, z, S, ring, out):
+    """σ of the 8 ring positions (the cell at (0,0,0) for an out-of-lattice position)."""
+    field = S[0]
+    dims = S[1]
+    per = S[2]
+    for i in range(8):
+        q = neighbor_index(x, y, z, ring[i, 0], ring[i, 1], ring[i, 2], dims[0], dims[1], dims[2],
+                           per[0], per[1], per[2])
+        out[i] = field[q] if q >= 0 else field[0]
+
+
+@njit(cache=True)
+def violates(x, y, z, new, old, S, ring, first):
+    """True when CompuCell3D's Connectivity plugin would charge its penalty (old != Medium)."""
+    field = S[0]
+    dims = S[1]
+    per = S[2]
+    touch = False
+    for k in range(first.shape[0]):
+        q = neighbor_index(x, y, z, first[k, 0], first[k, 1], first[k, 2], dims[0], dims[1], dims[2],
+                           per[0], per[1], per[2])
+        if q >= 0 and field[q] == new:
+            touch = True
+            break
+    if not touch:
+        return True
+    prev = 0
+    count = 0
+    for i in range(9):
+        r = ring[i % 8]
+        q = neighbor_index(x, y, z, r[0], r[1], r[2], dims[0], dims[1], dims[2], per[0], per[1], per[2])
+        s = field[q] if q >= 0 else field[0]
+        if i > 0 and (prev == old or s == old) and prev != s:
+            count += 1
+        prev = s
+    return count != 2
+
+
+@njit(cache=True)
+def delta(idx, x, y, z, new, old, S, P):
+    if old == 0:
+        return 0.0
+    if violates(x, y, z, new, old, S, P[1], P[2]):
+        return P[0][0]
+    return 0.0
+
+
+class ConnectivityTerm:
+    name = NAME
+
+    def __init__(self, params, dims, fixed_penalty: bool, penalty=None, column: str = NAME):
+        self.params = params
+        self.column = column
+        self.ring = ring_offsets(dims)
+        self.first = neighbor_offsets(1, dims).astype(np.int64)
+        if penalty is None:
+            if fixed_penalty:
+                penalty = FIXED_PENALTY
+            else:
+                penalty = None if params is None else params.penalty
+                if penalty is None:
+                    raise ValueError("Connectivity needs <Penalty> for CompuCell3D versions before 4.7 "
+                                     "(from 4.7 on it adds a fixed 64)")
+        self.pen = np.array([float(penalty)], dtype=np.float64)
+
+    @property
+    def penalty(self) -> float:
+        return float(self.pen[0])
+
+    def set_penalty(self, value: float) -> None:
+        """Change the penalty of a running simulation (read by the kernel at every attempt)."""
+        self.pen[0] = float(value)
+
+    def kernel(self, sim) -> TermKernel:
+        self.P = (self.pen, self.ring, self.first)
+        return TermKernel(self.column, __name__, "delta", self.P, total=None, owner=self)
