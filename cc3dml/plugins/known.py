@@ -13,7 +13,6 @@ from __future__ import annotations
 
 NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     # used by the protocell model: parsers to come
-    "FocalPointPlasticity": "FocalPointPlasticity",
     # the rest of CompuCell3D
     "AdhesionFlex": "AdhesionFlex",
     "BoundaryMonitor": "BoundaryMonitor",

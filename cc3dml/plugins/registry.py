@@ -24,6 +24,7 @@ MODULES: tuple[str, ...] = (
     "length_constraint",
     "connectivity",
     "external_potential",
+    "focal_point_plasticity",
 )
 
 _BY_KIND: Optional[dict[str, dict[str, ElementParser]]] = None

@@ -45,10 +45,16 @@ def _external_potential(p, sim):
     return ExternalPotentialTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.periodic_arr)
 
 
+def _focal_point_plasticity(p, sim):
+    from cpm.energy.focal_point_plasticity import FocalPointPlasticityTerm
+    return FocalPointPlasticityTerm(p.params, sim, column=p.xml_name or "FocalPointPlasticity")
+
+
 TERMS = {
     "Volume": _volume,
     "Surface": _surface,
     "Contact": _contact,
+    "FocalPointPlasticity": _focal_point_plasticity,
     "LengthConstraint": _length_constraint,
     "Connectivity": _connectivity,
     "ConnectivityGlobal": _connectivity_global,
