@@ -152,7 +152,10 @@ class Simulation:
         return (self.acc, self.temp_by_type)
 
     def refresh_params(self):
-        """Re-read term parameter tuples (after a steppable changed a term's tables)."""
+        """Re-read term parameter tuples (after a term replaced one of its arrays).  The
+        tuple's structure (types, nesting) must stay as at kernel generation."""
+        from cpm.kernels.compose import check_params_layout
+        check_params_layout(self.term_kernels)
         self.TP = tuple(tk.params for tk in self.term_kernels)
 
     def warm_up(self):

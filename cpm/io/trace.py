@@ -157,7 +157,7 @@ def replay(sim, trace: Trace, energy_tol: dict[str, float] | None = None,
         if abs(P - row[8]) >= PROB_TOL:
             problems.append(f"acceptance_function_probability: recorded {row[8]:.6g}, computed {P:.6g}")
         if conn_col is not None and cons:
-            c = K.constraint_energy(np.int64(tgt), np.int32(new), np.int32(old), S, TP)
+            c = K.constraint_value(np.int64(tgt), np.int32(new), np.int32(old), S, TP)
             if c != row[conn_col]:
                 problems.append(f"Connectivity: recorded {row[conn_col]:g}, computed {c:g}")
         res.checked += 1

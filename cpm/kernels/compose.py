@@ -105,6 +105,7 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
         "from cpm.neighbors import neighbor_index",
         "from cpm.trackers.center_of_mass import com_gain, com_lose",
         "from cpm.trackers.inertia import inertia_change",
+        "from cpm.kernels.jit import unmanaged",
     ]
     mod, fint, fratio, fgeo = _RNG_FUNCS[rng]
     lines.append(f"from {mod} import {fint} as rng_integer, {fratio} as rng_ratio")
@@ -202,17 +203,87 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
           "        ci[old, ALIVE] = 0"]
     lines += b + [""]
 
+    lines += _detach_source(terms)
     lines.append("# ---- hand-written Metropolis template (cpm/kernels/metropolis.py) ----")
     lines.append(inspect.getsource(metropolis))
     lines.append("")
     lines.append(f"_jit = numba.njit({JIT_OPTIONS})")
+    lines.append(f"_inl = numba.njit({JIT_OPTIONS}, inline='always')")
+    inl = "_inl" if os.environ.get("CPM_INLINE_TEMPLATE", "1") == "1" else "_jit"
     for fn in ("cell_temperature", "effective_temperature", "acceptance", "copy_target", "evaluate_at",
-               "evaluate", "delta_energy", "constraint_energy", "set_pixel_at", "set_pixel", "boundary_update",
-               "boundary_membership", "sweep_exact", "sweep_boundary", "set_pixels", "rebuild_boundary"):
+               "delta_energy", "constraint_energy", "set_pixel_at", "set_pixel", "boundary_update",
+               "boundary_membership"):
+        lines.append(f"{fn} = {inl}({fn})")
+    for fn in ("_evaluate", "_sweep_exact", "_sweep_boundary", "_set_pixels", "_rebuild_boundary",
+               "_detach_S", "_detach_TP", "_detach_A"):
         lines.append(f"{fn} = _jit({fn})")
+    lines.append(_ENTRY_POINTS)
     if not fgeo:
         lines.append("rng_geometric = _jit(rng_geometric)")
     return "\n".join(lines) + "\n"
+
+
+_ENTRY_POINTS = """
+# ---- entry points: every array replaced by an unmanaged view (cpm.kernels.jit) ----
+@_jit
+def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
+    return _sweep_exact(n_attempts, start, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
+                        unmanaged(out), unmanaged(trace), unmanaged(stats))
+
+@_jit
+def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
+    return _sweep_boundary(n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
+                           unmanaged(out), unmanaged(stats))
+
+@_jit
+def set_pixels(indices, new, S, TP):
+    _set_pixels(unmanaged(indices), new, _detach_S(S), _detach_TP(TP))
+
+@_jit
+def rebuild_boundary(S):
+    _rebuild_boundary(_detach_S(S))
+
+@_jit
+def evaluate(tgt, new, old, S, TP, A, out):
+    return _evaluate(tgt, new, old, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(out))
+
+@_jit
+def constraint_value(tgt, new, old, S, TP):
+    return constraint_energy(tgt, new, old, _detach_S(S), _detach_TP(TP))
+"""
+
+
+def _detach_expr(obj, expr: str) -> str:
+    """Source rebuilding ``obj`` (reached as ``expr``) with every array unmanaged."""
+    import numpy as np
+    if isinstance(obj, np.ndarray):
+        if not obj.flags.c_contiguous:
+            raise ValueError(f"kernel parameter {expr} must be a C-contiguous array")
+        return f"unmanaged({expr})"
+    if isinstance(obj, tuple):
+        items = [_detach_expr(o, f"{expr}[{i}]") for i, o in enumerate(obj)]
+        return "(" + ", ".join(items) + ("," if len(items) == 1 else "") + ")"
+    return expr
+
+
+def _detach_source(terms) -> list[str]:
+    tp = tuple(t.params for t in terms)
+    return [
+        "def _detach_S(S):",
+        "    return (" + ", ".join(f"unmanaged(S[{i}])" for i in range(13)) + ")",
+        "",
+        "def _detach_TP(TP):",
+        f"    return {_detach_expr(tp, 'TP')}",
+        "",
+        "def _detach_A(A):",
+        "    return (unmanaged(A[0]), unmanaged(A[1]))",
+        "",
+    ]
+
+
+def check_params_layout(terms) -> None:
+    """Raise if a parameter array is not C-contiguous (the unmanaged views assume it)."""
+    _detach_expr(tuple(t.params for t in terms), "TP")
 
 
 def _fingerprint(terms: list[TermKernel]) -> str:

@@ -22,6 +22,11 @@ Engine state tuple S (fixed layout):
     6 copy_off int64[k,3] 7 frozen uint8[types]
     8 bnd_count uint16[N]  9 bnd_pos int64[N]   10 bnd_list int64[N]  11 bnd_size int64[1]
     12 surf_off int64[m,3]
+Public entry points (``sweep_exact``, ``sweep_boundary``, ``set_pixels``,
+``rebuild_boundary``, ``evaluate``, ``constraint_value``) are generated wrappers around the
+``_``-prefixed functions below that first replace every array by an unmanaged view
+(``cpm.kernels.jit.unmanaged``).
+
 Acceptance tuple A: (acc float64[5] = T_global, offset, k_boltzmann, acceptance fn
 (0 Boltzmann, 1 FirstOrderExpansion), fluctuation fn (0 Min, 1 Max, 2 Average);
 temp_by_type float64[types], < 0 where not given).
@@ -114,7 +119,7 @@ def evaluate_at(tgt, x, y, z, new, old, S, TP, A, out):
     return dE, T, acceptance(dE, T, A)
 
 
-def evaluate(tgt, new, old, S, TP, A, out):
+def _evaluate(tgt, new, old, S, TP, A, out):
     """``evaluate_at`` for a flat index (Python callers: replay, tests)."""
     dims = S[1]
     nx = dims[0]
@@ -122,7 +127,7 @@ def evaluate(tgt, new, old, S, TP, A, out):
     return evaluate_at(tgt, tgt % nx, (tgt // nx) % ny, tgt // (nx * ny), new, old, S, TP, A, out)
 
 
-def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
+def _sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
     """Attempts ``start .. n_attempts-1`` of one MCS with CompuCell3D's draw order (§2.3).
 
     Draws per attempt: x, y, z (z even when nz == 1), the neighbour index unless the
@@ -195,7 +200,7 @@ def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
     return n_attempts
 
 
-def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
+def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     """One MCS of ``n_attempts`` attempts, simulating only those whose source has an
     unlike copy neighbour (the boundary set B).
 
@@ -254,13 +259,13 @@ def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     return n_attempts
 
 
-def set_pixels(indices, new, S, TP):
+def _set_pixels(indices, new, S, TP):
     """Python-side writes (initializers, steppables): the same write path as the sampler."""
     for i in range(indices.shape[0]):
         set_pixel(indices[i], new, S, TP)
 
 
-def rebuild_boundary(S):
+def _rebuild_boundary(S):
     """Recompute the boundary set from scratch (after loading a state)."""
     field = S[0]
     off = S[6]
