@@ -110,6 +110,8 @@ def write_outputs(sim, result, out, extra=None) -> dict:
     outputs.ensure_dir(out)
     outputs.write_cells_csv(sim, os.path.join(out, "cells.csv"))
     if sim.lattice.dims[2] >= 1:
+        m = sim.model
+        label = m.source_file or (m.project.path if getattr(m, "project", None) is not None else None) or "model"
         outputs.render_field(sim, os.path.join(out, "field.png"),
-                             title=f"{os.path.basename(sim.model.source_file or 'model')} — MCS {sim.mcs + 1}")
+                             title=f"{os.path.basename(label)} — MCS {sim.mcs + 1}")
     return outputs.write_summary(sim, result, os.path.join(out, "summary.json"), extra)

@@ -10,6 +10,7 @@ import sys
 COMMANDS = {
     "run": "Run a CC3DML model (.xml) or CompuCell3D project (.cc3d)",
     "validate": "Check a model without running it",
+    "exec": "Run a Python script (e.g. a CC3DCaller batch driver) with CompuCell3D's modules available",
 }
 
 

@@ -1,13 +1,21 @@
 """The CompuCell3D run schedule (cc3d-semantics §3.2) around a ``Simulation``.
 
-    start() of every steppable, in registration order
-    for mcs in 0 .. Steps-1:
+    start() of every steppable: the run-before-MCS ones first, then the others, each
+        group in registration order (CompuCell3D's SteppableRegistry), each followed by
+        its add_steering_panel() if it has one
+    for mcs in 0 .. Steps-1 (Steps re-read every MCS: set_max_mcs and steering change it):
         break if a stop was requested (→ on_stop() instead of finish())
-        run-before-MCS steppables due at mcs
+        run-before-MCS steppables due at mcs (not mcs % frequency)
         sweep, unless mcs == 0 under 4.7+ semantics (no copies at MCS 0)
-        due steppables' step(mcs), in registration order
+        due steppables' step(mcs), in registration order (steppable.mcs set first)
         steering: XML changes made through get_xml_element are applied
-    finish() of every steppable (skipped after stop_simulation())
+    finish() of every steppable, same order as start (skipped after stop_simulation():
+        on_stop() instead)
+
+``frequency`` is used as CompuCell3D uses it (``not mcs % frequency``): any non-zero
+number; 0 or a non-number is rejected when the run starts.  While a steppable method
+runs, ``Runner.current`` is ``(steppable, method name, mcs)``, so an exception can be
+reported with where it happened.
 
 ``<TestRun/>`` replaces the first sweep by a replay of the recorded trace;
 ``<TestOutputGenerate/>`` records every energy-evaluated attempt of the run.
@@ -52,6 +60,8 @@ class Runner:
         self.stop_requested = False
         self.steer_callbacks: list[Callable[[], None]] = []
         self.result = RunResult()
+        self.sweep_at_mcs0 = sim.semantics.sweep_at_mcs0   # CompuCell3D's execute_step_at_mcs_0
+        self.current = None                                # (steppable, method, mcs) while one runs
 
     # called by steppables
     def stop_simulation(self):
@@ -60,9 +70,22 @@ class Runner:
     def set_max_mcs(self, n: int):
         self.steps = int(n)
 
-    def _due(self, s, mcs):
-        f = max(int(getattr(s, "frequency", 1) or 1), 1)
-        return mcs % f == 0
+    @staticmethod
+    def _check_frequency(s):
+        f = getattr(s, "frequency", 1)
+        ok = isinstance(f, (int, float)) and not isinstance(f, bool) and f == f and f != 0
+        if not ok:
+            raise ValueError(f"steppable {type(s).__name__}: frequency must be a non-zero number "
+                             f"(step runs when mcs % frequency == 0), got {f!r}")
+
+    @staticmethod
+    def _due(s, mcs):
+        return not mcs % getattr(s, "frequency", 1)
+
+    def _call(self, s, method, mcs, *args):
+        self.current = (s, method, mcs)
+        getattr(s, method)(*args)
+        self.current = None
 
     def run(self) -> RunResult:
         sim = self.sim
@@ -75,9 +98,15 @@ class Runner:
         replay_pending = bool(potts.test_run)
         before = [s for s in self.steppables if getattr(s, "runBeforeMCS", 0)]
         after = [s for s in self.steppables if not getattr(s, "runBeforeMCS", 0)]
+        ordered = before + after
+        for s in ordered:
+            self._check_frequency(s)
+        t_loop = time.perf_counter()
         try:
-            for s in self.steppables:
-                s.start()
+            for s in ordered:
+                self._call(s, "start", -1)
+                if hasattr(s, "add_steering_panel"):
+                    self._call(s, "add_steering_panel", -1)
             t_loop = time.perf_counter()
             mcs = 0
             while mcs < self.steps:
@@ -87,8 +116,8 @@ class Runner:
                 for s in before:
                     if self._due(s, mcs):
                         s.mcs = mcs
-                        s.step(mcs)
-                if mcs != 0 or sim.semantics.sweep_at_mcs0:
+                        self._call(s, "step", mcs, mcs)
+                if mcs != 0 or self.sweep_at_mcs0:
                     if replay_pending:
                         res.replay = self._replay()
                         replay_pending = False
@@ -98,7 +127,7 @@ class Runner:
                 for s in after:
                     if self._due(s, mcs):
                         s.mcs = mcs
-                        s.step(mcs)
+                        self._call(s, "step", mcs, mcs)
                 for cb in self.steer_callbacks:
                     cb()
                 mcs += 1
@@ -110,13 +139,15 @@ class Runner:
             res.seconds = time.perf_counter() - t_loop
             res.stopped = self.stop_requested
             if res.stopped:
-                for s in self.steppables:
+                for s in ordered:
                     if hasattr(s, "on_stop"):
-                        s.on_stop()
+                        self._call(s, "on_stop", res.mcs)
             else:
-                for s in self.steppables:
-                    s.finish()
+                for s in ordered:
+                    self._call(s, "finish", res.mcs)
         finally:
+            if not res.seconds:
+                res.seconds = time.perf_counter() - t_loop
             sim.stop_trace()
         return res
 

@@ -25,6 +25,19 @@ def main(args) -> int:
     path = args.model
     name = os.path.splitext(os.path.basename(path.rstrip("/")))[0]
     out = args.out or os.path.join("out", name)
+    if path.lower().endswith(".cc3d"):
+        # a project whose main script does more than call CompuCellSetup.run(): run the script, as
+        # CompuCell3D does (it may build the XML itself, so do this before loading an XMLScript)
+        from cc3dml.project import load_project
+        try:
+            proj = load_project(path)
+        except ModelErrors as e:
+            print(e.render(), file=sys.stderr)
+            return 1
+        if proj.python_script and os.path.isfile(proj.python_script) \
+                and not api.script_only_runs(proj.python_script):
+            from steppables.project import run_project
+            return run_project(path, args, out)
     try:
         model = api.load_model(path, args.cc3d_version)
     except ModelErrors as e:
@@ -33,15 +46,6 @@ def main(args) -> int:
     except FileNotFoundError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
-    proj = model.project
-    if proj is not None and proj.python_script and not api.script_only_runs(proj.python_script):
-        try:
-            from steppables.project import run_project
-        except ImportError:
-            print(f"error: {proj.python_script}: running a project's Python steppables is not "
-                  f"implemented yet", file=sys.stderr)
-            return 1
-        return run_project(path, args, out)
     t0 = time.perf_counter()
     sim = api.simulation(model, sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
                          output_dir=out)
@@ -50,15 +54,21 @@ def main(args) -> int:
     summary = api.write_outputs(sim, result, out)
     if not args.quiet:
         print_summary(summary, out, time.perf_counter() - t0)
-    if result.replay is not None:
-        r = result.replay
-        if r.missing_terms:
-            print(f"TestRun: the trace records {', '.join(r.missing_terms)}, not implemented yet; "
-                  f"their recorded ΔE was used for the acceptance check", file=sys.stderr)
-        if not r.ok:
-            print(f"TestRun FAILED: {r.mismatch}", file=sys.stderr)
-            return 1
-        print(f"TestRun passed: {r.checked} recorded attempts agree with CompuCell3D")
+    return replay_status(result)
+
+
+def replay_status(result) -> int:
+    """Report a <TestRun/> replay (if the run had one): 0 when it agrees with CompuCell3D."""
+    if result is None or result.replay is None:
+        return 0
+    r = result.replay
+    if r.missing_terms:
+        print(f"TestRun: the trace records {', '.join(r.missing_terms)}, not implemented yet; "
+              f"their recorded ΔE was used for the acceptance check", file=sys.stderr)
+    if not r.ok:
+        print(f"TestRun FAILED: {r.mismatch}", file=sys.stderr)
+        return 1
+    print(f"TestRun passed: {r.checked} recorded attempts agree with CompuCell3D")
     return 0
 
 

@@ -1,0 +1,645 @@
+"""``SteppableBasePy`` and friends: CompuCell3D's steppable API over the engine.
+
+Life cycle (cc3d-semantics §7.1, §3): ``__init__`` (frequency as CompuCell3D resolves
+it), ``core_init()`` when the run is set up (cell field, cell lists, type constants,
+plugin handles, the shared dict), then ``start()``, ``step(mcs)`` every ``frequency``
+MCS, and ``finish()`` — or ``on_stop()`` after ``stop_simulation()``.
+
+What CompuCell3D's class offers and this engine does not yet support raises
+NotImplementedError naming the feature; plot windows, message windows and the steering
+panel are headless no-ops that say so once per run.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+from . import compucellsetup as _setup
+from .cells import CellG, cell_id_of
+from .field import Dim3D, Point3D
+from .iterators import (AnchorFocalPointPlasticityDataList, CellBoundaryPixelList, CellList, CellListByType,
+                        CellNeighborListFlex, CellPixelList, ClusterCellList, ClusterList, Clusters,
+                        FocalPointPlasticityDataList, InternalFocalPointPlasticityDataList)
+from .plugins import PLUGIN_ATTRIBUTES, plugin_object
+
+_IDENT_OK = __import__("re").compile(r"^\w+$")
+
+
+def _validate_type_name(name):
+    # CompuCell3D's validate_cc3d_entity_identifier
+    if name.isspace() or not name.strip():
+        raise AttributeError(f'cell type "{name}" contains whitespaces')
+    if not name[0].isalpha():
+        raise AttributeError(f'Invalid cell type "{name}" . cell type must start with a letter')
+    if not _IDENT_OK.match(name):
+        raise AttributeError(f'Invalid character detected in a cell type "{name}" . cell type must consist of '
+                             f'alphanumeric characters and (optionally) an underscore')
+
+
+class CellTypeFetcher:
+    """``self.cell_type.<TypeName>`` -> type id (exact names)."""
+
+    def __init__(self, id_to_name):
+        self.__dict__["_by_name"] = {v: k for k, v in id_to_name.items()}
+
+    def __getattr__(self, item):
+        try:
+            return self.__dict__["_by_name"][item]
+        except KeyError:
+            raise KeyError(f"The requested cell type {item} does not exist") from None
+
+    def get_data(self) -> dict:
+        return dict(self._by_name)
+
+
+class PlotWindowDummy:
+    """Absorbs every call (CompuCell3D's PlotWindowDummy when no Player is attached)."""
+
+    def __getattr__(self, attr):
+        if attr.startswith("__"):
+            raise AttributeError(attr)
+        return self._ignore
+
+    def _ignore(self, *args, **kwargs):
+        return None
+
+
+class SteppablePy:
+    def __init__(self):
+        self.runBeforeMCS = 0
+
+    def core_init(self):
+        pass
+
+    def start(self):
+        pass
+
+    def step(self, mcs):
+        pass
+
+    def finish(self):
+        pass
+
+    def on_stop(self):
+        pass
+
+    def cleanup(self):
+        pass
+
+
+def _resolve_frequency(args, kwds):
+    # CompuCell3D's rule: args[1] (legacy (simulator, frequency)), kwds['frequency'], kwds['_frequency'],
+    # args[0] (must be an int), else 1
+    if len(args) > 1:
+        return args[1]
+    if "frequency" in kwds:
+        return kwds["frequency"]
+    if "_frequency" in kwds:
+        return kwds["_frequency"]
+    if args:
+        if not isinstance(args[0], int):
+            raise TypeError("frequency must must be integer. The correct SPI for SteppableBasePy is e.g. "
+                            "SteppableBasePy(frequency=10)")
+        return args[0]
+    return 1
+
+
+class SteppableBasePy(SteppablePy):
+    CC3D_FORMAT = 0
+    TUPLE_FORMAT = 1
+
+    def __init__(self, *args, **kwds):
+        frequency = _resolve_frequency(args, kwds)
+        SteppablePy.__init__(self)
+        self.frequency = frequency
+        self._session = None
+        self.cell_type = None
+        self.cell_field = None
+        self.cellField = None
+        self.cell_list = None
+        self.cellList = None
+        self.cellListByType = None
+        self.cluster_list = None
+        self.clusterList = None
+        self.clusters = None
+        self.mcs = -1
+        self.plot_dict = {}
+        self.msg_dict = {}
+        self.shared_steppable_vars = {}
+        for attr in _PLUGIN_ATTRS:
+            setattr(self, attr, None)
+        self.clonable_attribute_names = ["lambdaVolume", "targetVolume", "targetSurface", "lambdaSurface", "type",
+                                         "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl"]
+
+    # ------------------------------------------------------------------ set-up
+    def core_init(self, reinitialize_cell_types=True):
+        session = _setup.current_session()
+        self._session = session
+        self.cell_field = session.cell_field
+        self.cellField = self.cell_field
+        self.cell_list = CellList(session.inventory)
+        self.cellList = self.cell_list
+        self.cellListByType = self.cell_list_by_type
+        self.cluster_list = ClusterList(session.inventory)
+        self.clusterList = self.cluster_list
+        self.clusters = Clusters(session.inventory)
+        id_to_name = dict(sorted(session.sim.type_names.items()))
+        self.cell_type = CellTypeFetcher(id_to_name)
+        if reinitialize_cell_types:
+            for type_id, type_name in id_to_name.items():
+                self.typename_to_attribute(type_name, type_id)
+        self.fetch_loaded_plugins()
+        self.shared_steppable_vars = _setup.persistent_globals.shared_steppable_vars
+
+    def typename_to_attribute(self, cell_type_name: str, type_id: int) -> None:
+        _validate_type_name(cell_type_name)
+        for attr in (cell_type_name.upper(), f"t_{cell_type_name}"):
+            try:
+                getattr(self, attr)
+                exists = True
+            except (AttributeError, NotImplementedError):
+                exists = False
+            if exists:
+                raise AttributeError(f"Could not convert cell type {cell_type_name} to steppable attribute. "
+                                     f"Attribute {attr} already exists . Please change your cell type name")
+            setattr(self, attr, type_id)
+
+    def fetch_loaded_plugins(self) -> None:
+        for name, attrs in PLUGIN_ATTRIBUTES.items():
+            obj = plugin_object(self._session, name)
+            for a in attrs:
+                setattr(self, a, obj)
+
+    def fetch_loaded_steppables(self) -> None:
+        pass
+
+    def init(self, _simulator):
+        pass
+
+    # ------------------------------------------------------------------ engine handles
+    def _need_session(self, what):
+        if self._session is None:
+            raise RuntimeError(f"self.{what} is available from start() on (after core_init), not in __init__")
+        return self._session
+
+    @property
+    def simulator(self):
+        return self._need_session("simulator").simulator
+
+    @simulator.setter
+    def simulator(self, value):
+        pass    # CompuCell3D's registry assigns a weakref here; the session provides the facade
+
+    @property
+    def potts(self):
+        return self.simulator.getPotts()
+
+    @property
+    def inventory(self):
+        return self._need_session("inventory").inventory_facade
+
+    @property
+    def clusterInventory(self):
+        return self.inventory.getClusterInventory()
+
+    @property
+    def dim(self) -> Dim3D:
+        return Dim3D(*self._need_session("dim").sim.lattice.dims)
+
+    @property
+    def output_dir(self):
+        return _setup.persistent_globals.output_directory
+
+    @staticmethod
+    def set_output_dir(output_dir: str, abs_path: bool = False) -> None:
+        _setup.set_output_dir(output_dir=output_dir, abs_path=abs_path)
+
+    @property
+    def shared_steppable_dict(self):
+        return self.shared_steppable_vars
+
+    @property
+    def external_input(self):
+        return _setup.persistent_globals.input_object
+
+    @property
+    def external_output(self):
+        return _setup.persistent_globals.return_object
+
+    @external_output.setter
+    def external_output(self, value):
+        _setup.persistent_globals.return_object = value
+
+    @property
+    def param_scan_iteration(self):
+        return _setup.persistent_globals.parameter_scan_iteration
+
+    # ------------------------------------------------------------------ cells
+    def cell_list_by_type(self, *types):
+        return CellListByType(self._need_session("cell_list_by_type").inventory, *types)
+
+    def new_cell(self, cell_type=0):
+        session = self._need_session("new_cell")
+        sim = session.sim
+        t = int(cell_type)
+        if t not in sim.type_names:
+            raise ValueError(f"new_cell({cell_type!r}): not a cell type of this model")
+        cid = sim.create_cell(t)
+        session.inventory.created(cid)
+        return session.inventory.view(cid)
+
+    newCell = new_cell
+
+    def delete_cell(self, cell):
+        session = self._need_session("delete_cell")
+        cid = cell_id_of(cell, "delete_cell")
+        if cid == 0 or not session.sim.cells.is_alive(cid):
+            return
+        idx = np.nonzero(session.sim.lattice.field == cid)[0].astype(np.int64)
+        if len(idx):
+            session.cell_field.set_indices(idx, 0)
+
+    deleteCell = delete_cell
+
+    def fetch_cell_by_id(self, cell_id: int):
+        return self._need_session("fetch_cell_by_id").inventory.fetch(cell_id)
+
+    attemptFetchingCellById = fetch_cell_by_id
+
+    def reassign_cluster_id(self, cell, cluster_id):
+        self.inventory.reassignClusterId(cell, cluster_id)
+
+    reassignClusterId = reassign_cluster_id
+
+    def get_cluster_cells(self, cluster_id):
+        inv = self._need_session("get_cluster_cells").inventory
+        ids = inv.alive_ids()
+        ids = ids[inv.sim.cells.ci[ids, 1] == int(cluster_id)]
+        return ClusterCellList(inv, ids.tolist(), int(cluster_id))
+
+    getClusterCells = get_cluster_cells
+
+    @staticmethod
+    def get_type_name_by_cell(cell):
+        session = _setup.current_session()
+        t = 0 if cell is None else cell.type
+        return session.sim.type_names[t]
+
+    def clone_attributes(self, source_cell, target_cell, no_clone_key_dict_list=None):
+        import copy
+        skip = set(no_clone_key_dict_list or [])
+        for a in self.clonable_attribute_names:
+            setattr(target_cell, a, getattr(source_cell, a))
+        for k, v in source_cell.dict.items():
+            if k not in skip:
+                target_cell.dict[k] = copy.deepcopy(v)
+
+    cloneAttributes = clone_attributes
+
+    def are_cells_different(self, cell1, cell2):
+        return cell_id_of(cell1) != cell_id_of(cell2)
+
+    areCellsDifferent = are_cells_different
+
+    # ------------------------------------------------------------------ lattice
+    def every_pixel(self, step_x=1, step_y=1, step_z=1):
+        d = self.dim
+        if step_x == 1 and step_y == 1 and step_z == 1:
+            return itertools.product(range(d.x), range(d.y), range(d.z))
+        return self.every_pixel_with_steps(step_x, step_y, step_z)
+
+    everyPixel = every_pixel
+
+    def every_pixel_with_steps(self, step_x, step_y, step_z):
+        d = self.dim
+        for x in range(0, d.x, step_x):
+            for y in range(0, d.y, step_y):
+                for z in range(0, d.z, step_z):
+                    yield x, y, z
+
+    everyPixelWithSteps = every_pixel_with_steps
+
+    def check_if_in_the_lattice(self, pt):
+        d = self.dim
+        return 0 <= pt.x < d.x and 0 <= pt.y < d.y and 0 <= pt.z < d.z
+
+    checkIfInTheLattice = check_if_in_the_lattice
+
+    def get_box_coordinates(self):
+        return Point3D(0, 0, 0), Point3D(*(v - 1 for v in self.dim))
+
+    # ------------------------------------------------------------------ distances
+    def _periodic(self):
+        return [bool(p) for p in self._need_session("distance").sim.lattice.periodic_arr]
+
+    @staticmethod
+    def distance_vector(p1, p2):
+        return np.array([float(p2[0] - p1[0]), float(p2[1] - p1[1]), float(p2[2] - p1[2])])
+
+    distanceVector = distance_vector
+
+    def distance(self, p1, p2):
+        return self.vector_norm(self.distance_vector(p1, p2))
+
+    def invariant_distance_vector(self, p1, p2):
+        v = self.distance_vector(p1, p2)
+        for i, (per, n) in enumerate(zip(self._periodic(), self.dim)):
+            if per:
+                v[i] = v[i] - n * round(v[i] / n)
+        return v
+
+    invariantDistanceVector = invariant_distance_vector
+
+    def invariant_distance(self, p1, p2):
+        return self.vector_norm(self.invariant_distance_vector(p1, p2))
+
+    invariantDistance = invariant_distance
+
+    def invariant_distance_vector_integer(self, p1, p2):
+        return np.rint(self.invariant_distance_vector(p1, p2)).astype(int)
+
+    @staticmethod
+    def vector_norm(vec):
+        return float(math.sqrt(sum(float(v) ** 2 for v in vec)))
+
+    vectorNorm = vector_norm
+
+    @staticmethod
+    def _com(cell):
+        return (cell.xCOM, cell.yCOM, cell.zCOM)
+
+    def distance_vector_between_cells(self, cell1, cell2):
+        return self.distance_vector(self._com(cell1), self._com(cell2))
+
+    def invariant_distance_vector_between_cells(self, cell1, cell2):
+        return self.invariant_distance_vector(self._com(cell1), self._com(cell2))
+
+    def distance_between_cells(self, cell1, cell2):
+        return self.vector_norm(self.distance_vector_between_cells(cell1, cell2))
+
+    def invariant_distance_between_cells(self, cell1, cell2):
+        return self.vector_norm(self.invariant_distance_vector_between_cells(cell1, cell2))
+
+    distanceVectorBetweenCells = distance_vector_between_cells
+    invariantDistanceVectorBetweenCells = invariant_distance_vector_between_cells
+    distanceBetweenCells = distance_between_cells
+    invariantDistanceBetweenCells = invariant_distance_between_cells
+
+    # ------------------------------------------------------------------ trackers and plugins
+    def get_cell_neighbor_data_list(self, cell):
+        if not self.neighbor_tracker_plugin:
+            raise AttributeError("Could not find NeighborTrackerPlugin")
+        return CellNeighborListFlex(self.neighbor_tracker_plugin, cell)
+
+    getCellNeighborDataList = get_cell_neighbor_data_list
+
+    def get_cell_pixel_list(self, cell):
+        if self.pixel_tracker_plugin:
+            return CellPixelList(self.pixel_tracker_plugin, cell)
+        return None
+
+    getCellPixelList = get_cell_pixel_list
+
+    def get_cell_boundary_pixel_list(self, cell, neighbor_order=-1):
+        if self.boundary_pixel_tracker_plugin:
+            return CellBoundaryPixelList(self.boundary_pixel_tracker_plugin, cell, neighbor_order)
+        return None
+
+    getCellBoundaryPixelList = get_cell_boundary_pixel_list
+
+    def get_copy_of_cell_pixels(self, cell, format=CC3D_FORMAT):
+        sim = self._need_session("get_copy_of_cell_pixels").sim
+        x, y, z = sim.lattice.coords(np.nonzero(sim.lattice.field == cell_id_of(cell))[0])
+        if format == self.TUPLE_FORMAT:
+            return list(zip(x.tolist(), y.tolist(), z.tolist()))
+        return [Point3D(a, b, c) for a, b, c in zip(x.tolist(), y.tolist(), z.tolist())]
+
+    getCopyOfCellPixels = get_copy_of_cell_pixels
+
+    def get_focal_point_plasticity_data_list(self, cell):
+        if self.focal_point_plasticity_plugin:
+            return FocalPointPlasticityDataList(self.focal_point_plasticity_plugin, cell)
+        return None
+
+    getFocalPointPlasticityDataList = get_focal_point_plasticity_data_list
+
+    def get_internal_focal_point_plasticity_data_list(self, cell):
+        if self.focal_point_plasticity_plugin:
+            return InternalFocalPointPlasticityDataList(self.focal_point_plasticity_plugin, cell)
+        return None
+
+    getInternalFocalPointPlasticityDataList = get_internal_focal_point_plasticity_data_list
+
+    def get_anchor_focal_point_plasticity_data_list(self, cell):
+        if self.focal_point_plasticity_plugin:
+            return AnchorFocalPointPlasticityDataList(self.focal_point_plasticity_plugin, cell)
+        return None
+
+    getAnchorFocalPointPlasticityDataList = get_anchor_focal_point_plasticity_data_list
+
+    def get_focal_point_plasticity_neighbor_list(self, cell):
+        lst = self.get_focal_point_plasticity_data_list(cell)
+        return [] if lst is None else [d.neighborAddress for d in lst]
+
+    def get_focal_point_plasticity_num_neighbors(self, cell):
+        return len(self.get_focal_point_plasticity_neighbor_list(cell))
+
+    def get_focal_point_plasticity_is_linked(self, cell1, cell2):
+        return cell2 in self.get_focal_point_plasticity_neighbor_list(cell1)
+
+    def set_focal_point_plasticity_parameters(self, cell, n_cell=None, lambda_distance=None,
+                                              target_distance=None, max_distance=None):
+        p = self.focal_point_plasticity_plugin
+        if not p:
+            raise AttributeError("FocalPointPlasticity plugin is not loaded")
+        if n_cell is None:
+            raise NotImplementedError("set_focal_point_plasticity_parameters without n_cell (every link of a cell) "
+                                      "is not supported yet")
+        lam = p.getPlasticityParametersLambdaDistance(cell, n_cell) if lambda_distance is None else lambda_distance
+        p.setFocalPointPlasticityParameters(cell, n_cell, lam, target_distance or 0.0, max_distance or 0.0)
+
+    # ------------------------------------------------------------------ XML and steering
+    def get_xml_element(self, tag: str):
+        loc = _setup.persistent_globals.xml_id_locator
+        if loc is None:
+            return None
+        return loc.get_xml_element(tag)
+
+    def stop_simulation(self):
+        _setup.stop_simulation()
+
+    stopSimulation = stop_simulation
+
+    def set_max_mcs(self, max_mcs):
+        self.simulator.setNumSteps(max_mcs)
+
+    setMaxMCS = set_max_mcs
+
+    def add_steering_panel(self):
+        pass
+
+    def process_steering_panel_data(self):
+        pass
+
+    def process_steering_panel_data_wrapper(self):
+        pass
+
+    def add_steering_param(self, name, val, min_val=None, max_val=None, decimal_precision=3, enum=None,
+                           widget_name=None):
+        _setup.warn_once("steering_panel", "the steering panel needs CompuCell3D's Player; running headless, "
+                                           "steering parameters keep their initial values")
+        pg = _setup.persistent_globals
+        if name in pg.steering_param_dict:
+            raise RuntimeError(f"Steering parameter named {name} has already been added. Its value is "
+                               f"{pg.steering_param_dict[name]}")
+        pg.steering_param_dict[name] = val
+
+    @staticmethod
+    def get_steering_param(name):
+        try:
+            return _setup.persistent_globals.steering_param_dict[name]
+        except KeyError:
+            raise RuntimeError(f"Could not find steering_parameter named {name}") from None
+
+    def steering_param_dirty(self, name=None):
+        return False
+
+    def set_steering_param_dirty(self, name=None, flag=True):
+        pass
+
+    # ------------------------------------------------------------------ headless windows
+    def add_new_plot_window(self, title="", x_axis_title="", y_axis_title="", x_scale_type="linear",
+                            y_scale_type="linear", grid=True, config_options=None):
+        if title in self.plot_dict:
+            raise RuntimeError(f"PLOT WINDOW: {title} already exists. Please choose a different name")
+        _setup.warn_once("plot_window", "add_new_plot_window: plot windows need CompuCell3D's Player; running "
+                                        "headless, calls on plot windows are ignored")
+        w = PlotWindowDummy()
+        self.plot_dict[title] = w
+        return w
+
+    addNewPlotWindow = add_new_plot_window
+
+    def add_new_message_window(self, title=""):
+        if title in self.msg_dict:
+            raise RuntimeError(f"Message window: {title} already exists. Please choose a different name")
+        _setup.warn_once("message_window", "add_new_message_window: message windows need CompuCell3D's Player; "
+                                           "running headless, calls on them are ignored")
+        w = PlotWindowDummy()
+        self.msg_dict[title] = w
+        return w
+
+    def update_all_plots_windows(self):
+        pass
+
+    @staticmethod
+    def request_screenshot(mcs, screenshot_label):
+        _setup.warn_once("screenshot", "request_screenshot: screenshots need CompuCell3D's renderer; ignored "
+                                       "(cpm run --snapshot-every N writes field PNGs)")
+
+    # ------------------------------------------------------------------ files
+    def open_file(self, abs_path, mode="w", **kwds):
+        p = Path(abs_path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            fh = open(p, mode)
+        except OSError:
+            print(f"Could not open file: {abs_path} for writing")
+            return None, None
+        return fh, p
+
+    def open_file_in_simulation_output_folder(self, file_name, mode="w", **kwds):
+        if self.output_dir is not None:
+            return self.open_file(Path(self.output_dir).joinpath(file_name), mode=mode, **kwds)
+        return None, None
+
+    @contextmanager
+    def open_in_output_folder(self, file_name, mode="w", **kwds):
+        fh, p = self.open_file_in_simulation_output_folder(file_name, mode=mode, **kwds)
+        try:
+            yield fh, p
+        finally:
+            if fh is not None:
+                fh.close()
+
+    def __repr__(self):
+        return f"<{type(self).__name__} frequency={self.frequency}>"
+
+
+_PLUGIN_ATTRS = tuple(a for names in PLUGIN_ATTRIBUTES.values() for a in names)
+
+# CompuCell3D steppable methods this engine does not provide yet: each raises NotImplementedError
+_NOT_SUPPORTED = {
+    "create_scalar_field_py": "extra visualisation fields", "createScalarFieldPy": "extra visualisation fields",
+    "create_scalar_field_cell_level_py": "extra visualisation fields",
+    "createScalarFieldCellLevelPy": "extra visualisation fields",
+    "create_vector_field_py": "extra visualisation fields", "createVectorFieldPy": "extra visualisation fields",
+    "create_vector_field_cell_level_py": "extra visualisation fields",
+    "createVectorFieldCellLevelPy": "extra visualisation fields",
+    "create_shared_scalar_numpy_field": "extra visualisation fields",
+    "create_shared_vector_numpy_field": "extra visualisation fields",
+    "track_cell_level_scalar_attribute": "attribute tracking fields",
+    "track_cell_level_vector_attribute": "attribute tracking fields",
+    "histogram_scalar_attribute": "attribute histograms",
+    "get_field_secretor": "chemical fields (secretion)", "getFieldSecretor": "chemical fields (secretion)",
+    "build_wall": "build_wall", "buildWall": "build_wall", "destroy_wall": "destroy_wall",
+    "destroyWall": "destroy_wall",
+    "resize_and_shift_lattice": "resizing the lattice", "resizeAndShiftLattice": "resizing the lattice",
+    "change_number_of_work_nodes": "parallel work nodes",
+    "changeNumberOfWorkNodes": "parallel work nodes",
+    "move_cell": "move_cell", "moveCell": "move_cell",
+    "merge_cells": "merge_cells",
+    "cell_velocity": "cell velocities",
+    "get_energy_calculations": "energy calculation records",
+    "get_elasticity_data_list": "the ElasticityTracker plugin",
+    "get_plasticity_data_list": "the PlasticityTracker plugin",
+    "get_pixel_neighbors_based_on_neighbor_order": "pixel neighbour queries",
+    "getPixelNeighborsBasedOnNeighborOrder": "pixel neighbour queries",
+    "get_copy_of_cell_boundary_pixels": "boundary pixel copies",
+    "hex_2_cartesian": "hexagonal lattices", "cartesian_2_hex": "hexagonal lattices",
+    "add_sbml_to_cell": "SBML models", "add_antimony_to_cell": "SBML models",
+    "add_free_floating_sbml": "SBML models", "add_free_floating_antimony": "SBML models",
+    "timestep_sbml": "SBML models", "add_maboss_to_cell": "MaBoSS models",
+    "request_movie": "movies", "get_unit_conversion_factors": "unit conversion factors",
+}
+
+
+def _unsupported(method, feature):
+    def f(self, *args, **kwargs):
+        raise NotImplementedError(f"self.{method}(): {feature} is not supported yet by cpm's CompuCell3D layer")
+    f.__name__ = method
+    return f
+
+
+for _m, _feat in _NOT_SUPPORTED.items():
+    setattr(SteppableBasePy, _m, _unsupported(_m, _feat))
+del _m, _feat
+
+
+class RunBeforeMCSSteppableBasePy(SteppableBasePy):
+    def __init__(self, frequency=1):
+        SteppableBasePy.__init__(self, frequency)
+        self.runBeforeMCS = 1
+
+
+class SecretionBasePy(SteppableBasePy):
+    """Runs before each MCS; chemical fields are not supported yet, so it can only do cell work."""
+
+    def __init__(self, frequency=1):
+        SteppableBasePy.__init__(self, frequency)
+        self.runBeforeMCS = 1
+
+
+class MitosisSteppableBase(SteppableBasePy):
+    def __init__(self, frequency=1):
+        raise NotImplementedError("MitosisSteppableBase: cell division is not supported yet by cpm's "
+                                  "CompuCell3D layer")
+
+
+class MitosisSteppableClustersBase(MitosisSteppableBase):
+    pass

@@ -1,0 +1,309 @@
+"""Cells as CompuCell3D's Python layer shows them: views over the engine's cell table.
+
+A :class:`CellG` holds only its id and the :class:`CellInventory` it belongs to; every
+attribute read or write goes to the engine's arrays (``sim.cells.ci/cf/cp``), re-read
+on each access because the table is reallocated when it grows.  Nothing is cached on
+the view, so an engine write (a sweep, a pixel write) is visible at once, and a
+steppable write is seen by the next kernel call without recompiling (the parameters
+are runtime arrays).
+
+Names and permissions follow CompuCell3D's ``CellG`` (cc3d-semantics §1.1):
+
+* read-only (assignment raises AttributeError, as CompuCell3D's ``CELLG_ATTRIB``):
+  ``id``, ``clusterId``, ``volume``, ``surface``, ``xCM/yCM/zCM``, ``xCOM/yCOM/zCOM``,
+  ``iXX, iYY, iZZ, iXY, iXZ, iYZ``;
+* writable: ``type``, ``targetVolume``, ``lambdaVolume``, ``targetSurface``,
+  ``lambdaSurface``, ``lambdaVecX/Y/Z`` (float32, as CompuCell3D stores them),
+  ``fluctAmpl`` (double, negative = unset), ``connectivityOn`` (bool);
+* ``dict``: the per-cell Python dictionary (mutable; ``cell.dict = ...`` raises).
+
+Medium is not a cell: the field returns ``None`` for it, as CompuCell3D does.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from cpm.cells import (ALIVE, CLUSTER, CONN_ON, FLUCT, LAMBDA_SURFACE, LAMBDA_VEC_X, LAMBDA_VEC_Y,
+                       LAMBDA_VEC_Z, LAMBDA_VOLUME, SURFACE, TARGET_SURFACE, TARGET_VOLUME, TYPE, VOLUME,
+                       XCM, YCM, ZCM)
+
+READ_ONLY = ("id", "clusterId", "volume", "surface", "xCM", "yCM", "zCM", "xCOM", "yCOM", "zCOM",
+             "iXX", "iYY", "iZZ", "iXY", "iXZ", "iYZ")
+WRITABLE = ("type", "targetVolume", "lambdaVolume", "targetSurface", "lambdaSurface",
+            "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl", "connectivityOn")
+# CompuCell3D CellG members this engine does not provide (yet)
+NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "lX", "lY", "lZ", "ecc", "targetClusterSurface",
+                "lambdaClusterSurface", "clusterSurface", "subtype", "extraAttribPtr", "pyAttrib", "sbml",
+                "maboss")
+
+
+class NotSupportedYet(NotImplementedError, AttributeError):
+    """A CompuCell3D API this engine does not provide yet (an AttributeError too, so ``hasattr`` is False)."""
+
+
+def _read_only(name):
+    def setter(self, value):
+        raise AttributeError(f"cell.{name} is read-only in CompuCell3D (the engine computes it); "
+                             f"assigning it is illegal")
+    return setter
+
+
+def _not_provided(name):
+    def getter(self):
+        raise NotSupportedYet(f"cell.{name} is not supported yet by cpm's CompuCell3D layer")
+
+    def setter(self, value):
+        raise NotSupportedYet(f"cell.{name} is not supported yet by cpm's CompuCell3D layer")
+    return property(getter, setter)
+
+
+def _cp_property(col, name):
+    """A float32 per-cell parameter (CompuCell3D ``float``): stored rounded to float32."""
+    def getter(self):
+        return float(self._inv.sim.cells.cp[self._id, col])
+
+    def setter(self, value):
+        self._inv.sim.cells.cp[self._id, col] = _real(value, name)
+    return property(getter, setter, doc=f"cell.{name} (float32, writable)")
+
+
+def _real(value, name):
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"cell.{name} takes a number, got {type(value).__name__} {value!r}") from None
+
+
+class CellG:
+    """A live view of one cell (CompuCell3D's ``CellG``)."""
+
+    __slots__ = ("_inv", "_id")
+
+    def __init__(self, inventory, cell_id):
+        object.__setattr__(self, "_inv", inventory)
+        object.__setattr__(self, "_id", int(cell_id))
+
+    # ---------------------------------------------------------------- identifiers
+    id = property(lambda self: self._id, _read_only("id"))
+    clusterId = property(lambda self: int(self._inv.sim.cells.ci[self._id, CLUSTER]), _read_only("clusterId"))
+
+    # ---------------------------------------------------------------- tracked quantities
+    volume = property(lambda self: int(self._inv.sim.cells.ci[self._id, VOLUME]), _read_only("volume"))
+
+    def _surface(self):
+        sim = self._inv.sim
+        if "surface" in sim.trackers:
+            return float(sim.cells.ci[self._id, SURFACE])
+        return float(self._inv.lattice_surface(self._id))
+
+    surface = property(_surface, _read_only("surface"))
+
+    def _cm(col):
+        def getter(self):
+            sim = self._inv.sim
+            if "com" in sim.trackers:
+                return float(sim.cells.cf[self._id, col])
+            return float(self._inv.lattice_coordinate_sum(self._id, col))
+        return getter
+
+    xCM = property(_cm(XCM), _read_only("xCM"))
+    yCM = property(_cm(YCM), _read_only("yCM"))
+    zCM = property(_cm(ZCM), _read_only("zCM"))
+
+    def _com(axis):
+        def getter(self):
+            return float(self._inv.sim.com(self._id)[axis])
+        return getter
+
+    xCOM = property(_com(0), _read_only("xCOM"))
+    yCOM = property(_com(1), _read_only("yCOM"))
+    zCOM = property(_com(2), _read_only("zCOM"))
+    del _cm, _com
+
+    def _inertia(k):
+        def getter(self):
+            return float(self._inv.inertia(self._id)[k])
+        return getter
+
+    iXX = property(_inertia(0), _read_only("iXX"))
+    iYY = property(_inertia(1), _read_only("iYY"))
+    iZZ = property(_inertia(2), _read_only("iZZ"))
+    iXY = property(_inertia(3), _read_only("iXY"))
+    iXZ = property(_inertia(4), _read_only("iXZ"))
+    iYZ = property(_inertia(5), _read_only("iYZ"))
+    del _inertia
+
+    # ---------------------------------------------------------------- writable parameters
+    def _get_type(self):
+        return int(self._inv.sim.cells.ci[self._id, TYPE])
+
+    def _set_type(self, value):
+        sim = self._inv.sim
+        try:
+            t = int(value)
+        except (TypeError, ValueError):
+            raise TypeError(f"cell.type takes an integer type id, got {value!r}") from None
+        if t != value or not 0 <= t < sim.n_types or t not in sim.type_names:
+            known = ", ".join(f"{i}={n}" for i, n in sorted(sim.type_names.items()))
+            raise ValueError(f"cell.type = {value!r}: not a cell type of this model ({known})")
+        sim.cells.ci[self._id, TYPE] = t
+
+    type = property(_get_type, _set_type, doc="cell type id (writable; no plugin is notified, as in CompuCell3D)")
+
+    targetVolume = _cp_property(TARGET_VOLUME, "targetVolume")
+    lambdaVolume = _cp_property(LAMBDA_VOLUME, "lambdaVolume")
+    targetSurface = _cp_property(TARGET_SURFACE, "targetSurface")
+    lambdaSurface = _cp_property(LAMBDA_SURFACE, "lambdaSurface")
+    lambdaVecX = _cp_property(LAMBDA_VEC_X, "lambdaVecX")
+    lambdaVecY = _cp_property(LAMBDA_VEC_Y, "lambdaVecY")
+    lambdaVecZ = _cp_property(LAMBDA_VEC_Z, "lambdaVecZ")
+
+    def _get_fluct(self):
+        return float(self._inv.sim.cells.cf[self._id, FLUCT])
+
+    def _set_fluct(self, value):
+        self._inv.sim.cells.cf[self._id, FLUCT] = _real(value, "fluctAmpl")
+
+    fluctAmpl = property(_get_fluct, _set_fluct, doc="per-cell fluctuation amplitude (negative = unset)")
+
+    def _get_conn(self):
+        return bool(self._inv.sim.cells.ci[self._id, CONN_ON])
+
+    def _set_conn(self, value):
+        self._inv.sim.cells.ci[self._id, CONN_ON] = 1 if value else 0
+
+    connectivityOn = property(_get_conn, _set_conn, doc="ConnectivityGlobal per-cell switch")
+
+    # ---------------------------------------------------------------- Python-side data
+    def _get_dict(self):
+        return self._inv.cell_dict(self._id)
+
+    def _set_dict(self, value):
+        raise AttributeError(f'ASSIGNMENT cell.dict={value!r} is illegal: the dictionary "dict" can only be '
+                             f'modified, not replaced (as in CompuCell3D)')
+
+    dict = property(_get_dict, _set_dict)
+
+    for _n in NOT_PROVIDED:
+        locals()[_n] = _not_provided(_n)
+    del _n
+
+    # ---------------------------------------------------------------- misc
+    def __setattr__(self, name, value):
+        # properties (writable or not) handle their own names; anything else is a new attribute
+        if hasattr(type(self), name):
+            object.__setattr__(self, name, value)
+            return
+        raise AttributeError(f"CompuCell3D cells take no new attributes (cell.{name}); store per-cell data "
+                             f"in cell.dict['{name}']")
+
+    @property
+    def alive(self) -> bool:
+        """cpm extension: False once the cell has lost its last pixel (or was never alive)."""
+        return bool(self._inv.sim.cells.is_alive(self._id))
+
+    def __repr__(self):
+        sim = self._inv.sim
+        if not sim.cells.is_alive(self._id):
+            return f"<CellG id={self._id} (destroyed)>"
+        t = int(sim.cells.ci[self._id, TYPE])
+        return (f"<CellG id={self._id} type={t} ({sim.type_names.get(t, '?')}) "
+                f"volume={int(sim.cells.ci[self._id, VOLUME])}>")
+
+    def __reduce__(self):
+        raise TypeError("a CellG is a view on a running simulation and cannot be pickled; store cell.id instead")
+
+
+class CellInventory:
+    """The cells of one simulation as :class:`CellG` views (one view object per id, so
+    identity and ``==`` behave as CompuCell3D's cell pointers) and their Python dicts."""
+
+    def __init__(self, sim):
+        self.sim = sim
+        self._views: dict[int, CellG] = {}
+        self._dicts: dict[int, dict] = {}
+        self._lattice_cache = None          # (key, per-cell surfaces) when no tracker keeps them
+        self.writes = 0                     # pixel writes made from Python (cache keys of lattice queries)
+
+    # ---------------------------------------------------------------- views
+    def view(self, cell_id):
+        """The view of ``cell_id`` (0 -> None: Medium is not a cell)."""
+        cell_id = int(cell_id)
+        if cell_id == 0:
+            return None
+        v = self._views.get(cell_id)
+        if v is None:
+            v = CellG(self, cell_id)
+            self._views[cell_id] = v
+        return v
+
+    def fetch(self, cell_id):
+        """CompuCell3D's ``attemptFetchingCellById``: the live cell or None."""
+        try:
+            cell_id = int(cell_id)
+        except (TypeError, ValueError):
+            return None
+        if not self.sim.cells.is_alive(cell_id):
+            return None
+        return self.view(cell_id)
+
+    def alive_ids(self):
+        return self.sim.cells.alive_ids()
+
+    def __len__(self):
+        return len(self.sim.cells)
+
+    def cell_dict(self, cell_id):
+        d = self._dicts.get(cell_id)
+        if d is None:
+            d = {}
+            self._dicts[cell_id] = d
+        return d
+
+    def created(self, cell_id):
+        """A new cell took ``cell_id``: fresh dict (CompuCell3D deep-copies an empty template)."""
+        self._dicts[int(cell_id)] = {}
+
+    # ---------------------------------------------------------------- lattice fallbacks
+    def _field_key(self):
+        return lattice_key(self.sim, self.writes)
+
+    def lattice_surface(self, cell_id):
+        """Surface counted from the lattice (when no SurfaceTracker is compiled in)."""
+        from cpm.energy.base import surfaces_from_lattice
+        key = self._field_key()
+        if self._lattice_cache is None or self._lattice_cache[0] != key:
+            sim = self.sim
+            lat = sim.lattice
+            s = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, sim.surface_offsets,
+                                      sim.cells.capacity)
+            self._lattice_cache = (key, s)
+        return int(self._lattice_cache[1][cell_id])
+
+    def lattice_coordinate_sum(self, cell_id, col):
+        lat = self.sim.lattice
+        idx = np.nonzero(lat.field == cell_id)[0]
+        return float(lat.coords(idx)[col].sum())
+
+    def inertia(self, cell_id):
+        """(iXX, iYY, iZZ, iXY, iXZ, iYZ) with CompuCell3D's convention (§5.4)."""
+        from cpm.trackers.inertia import recompute_sums, tensor, tensor_from_sums
+        sim = self.sim
+        if "inertia" in sim.trackers:
+            return tensor(sim.cells.ci, cell_id)
+        V = int(np.count_nonzero(sim.lattice.field == cell_id))
+        return tensor_from_sums(V, *recompute_sums(sim.lattice.field, sim.lattice.dims, cell_id))
+
+
+def cell_id_of(value, what="cell") -> int:
+    """Id of a CellG view, 0 for None (Medium)."""
+    if value is None:
+        return 0
+    if isinstance(value, CellG):
+        return value._id
+    raise TypeError(f"{what}: expected a cell (or None for Medium), got {type(value).__name__} {value!r}")
+
+
+def lattice_key(sim, writes=0):
+    """Changes whenever the lattice may have changed (a sweep with accepted copies, a Python write)."""
+    return (sim.mcs, sim.stats.accepted, sim.stats.attempts, writes, sim.cells.next_id)

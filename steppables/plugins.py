@@ -1,0 +1,286 @@
+"""Plugin handles for steppables: ONE alias table, and the objects behind it.
+
+:data:`PLUGIN_ATTRIBUTES` maps a CompuCell3D plugin name to the steppable attributes
+that hold its handle, in both spellings (CompuCell3D's ``plugin_init_dict``, plus
+VolumeTracker, CenterOfMass, ExternalPotential, Connectivity and the energy terms this
+engine has).  ``SteppableBasePy.core_init`` sets every one of them: the plugin object
+when the model loads the plugin (declared or as a dependency), ``None`` otherwise, as
+CompuCell3D does.  ``cc3d.cpp.CompuCell.get<Name>Plugin()`` returns the same objects.
+
+Where the object comes from (:func:`plugin_object`):
+
+1. an engine term in ``sim.terms`` whose ``name`` is the plugin name: its
+   ``python_plugin(sim)`` if it defines one, else the term object itself (terms expose
+   CompuCell3D's plugin methods, e.g. LengthConstraint's ``setLengthConstraintData``).
+   An object with ``set_cell_resolver(fn)`` is given the id -> CellG view function, so
+   the cells it hands back (FPP's ``neighborAddress`` ...) are the steppables' cells;
+2. an engine tracker object in ``sim.plugin_objects`` (dict name -> object), if the
+   simulation provides one;
+3. for the passive trackers, an on-demand object here that answers from the lattice
+   (:class:`NeighborTrackerPlugin`, :class:`PixelTrackerPlugin`,
+   :class:`BoundaryPixelTrackerPlugin`, :class:`VolumeTrackerPlugin`,
+   :class:`CenterOfMassPlugin`, :class:`MomentOfInertiaPlugin`): declaring them costs
+   nothing per copy; a query costs one pass over the lattice, cached until the lattice
+   changes;
+4. otherwise a :class:`LoadedPlugin` placeholder whose methods raise
+   NotImplementedError naming the plugin.
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+
+import numpy as np
+
+from .cells import NotSupportedYet, cell_id_of, lattice_key
+from .field import Point3D
+
+PLUGIN_ATTRIBUTES: dict[str, tuple[str, ...]] = {
+    "VolumeTracker": ("volume_tracker_plugin", "volumeTrackerPlugin"),
+    "CenterOfMass": ("center_of_mass_plugin", "centerOfMassPlugin"),
+    "NeighborTracker": ("neighbor_tracker_plugin", "neighborTrackerPlugin"),
+    "FocalPointPlasticity": ("focal_point_plasticity_plugin", "focalPointPlasticityPlugin"),
+    "PixelTracker": ("pixel_tracker_plugin", "pixelTrackerPlugin"),
+    "BoundaryPixelTracker": ("boundary_pixel_tracker_plugin", "boundaryPixelTrackerPlugin"),
+    "BoundaryMonitor": ("boundary_monitor_plugin", "boundaryMonitorPlugin"),
+    "AdhesionFlex": ("adhesion_flex_plugin", "adhesionFlexPlugin"),
+    "PolarizationVector": ("polarization_vector_plugin", "polarizationVectorPlugin"),
+    "Polarization23": ("polarization_23_plugin", "polarization23Plugin"),
+    "CellOrientation": ("cell_orientation_plugin", "cellOrientationPlugin"),
+    "ContactOrientation": ("contact_orientation_plugin", "contactOrientationPlugin"),
+    "ContactLocalProduct": ("contact_local_product_plugin", "contactLocalProductPlugin"),
+    "ContactMultiCad": ("contact_multi_cad_plugin", "contactMultiCadPlugin"),
+    "LengthConstraint": ("length_constraint_plugin", "lengthConstraintPlugin",
+                         "length_constraint_local_flex_plugin", "lengthConstraintLocalFlexPlugin"),
+    "ConnectivityGlobal": ("connectivity_global_plugin", "connectivityGlobalPlugin"),
+    "ConnectivityLocalFlex": ("connectivity_local_flex_plugin", "connectivityLocalFlexPlugin"),
+    "Connectivity": ("connectivity_plugin", "connectivityPlugin"),
+    "Chemotaxis": ("chemotaxis_plugin", "chemotaxisPlugin"),
+    "ClusterSurface": ("cluster_surface_plugin", "clusterSurfacePlugin"),
+    "ClusterSurfaceTracker": ("cluster_surface_tracker_plugin", "clusterSurfaceTrackerPlugin"),
+    "ElasticityTracker": ("elasticity_tracker_plugin", "elasticityTrackerPlugin"),
+    "PlasticityTracker": ("plasticity_tracker_plugin", "plasticityTrackerPlugin"),
+    "MomentOfInertia": ("moment_of_inertia_plugin", "momentOfInertiaPlugin"),
+    "OrientedGrowth": ("oriented_growth_plugin", "orientedGrowthPlugin"),
+    "OrientedGrowth2": ("oriented_growth2_plugin",),
+    "Secretion": ("secretion_plugin", "secretionPlugin"),
+    "ExternalPotential": ("external_potential_plugin", "externalPotentialPlugin"),
+    "Volume": ("volume_plugin", "volumePlugin"),
+    "Surface": ("surface_plugin", "surfacePlugin"),
+    "Contact": ("contact_plugin", "contactPlugin"),
+}
+
+ALL_ATTRIBUTES = tuple(a for names in PLUGIN_ATTRIBUTES.values() for a in names)
+
+
+def is_loaded(sim, name: str) -> bool:
+    """Whether the model loads plugin ``name`` (declared, or as a dependency as CompuCell3D does)."""
+    m = sim.model
+    if name == "VolumeTracker":
+        return True                        # always: the engine tracks volumes
+    if m.has(name) or name in (m.load_order or ()):
+        return True
+    return any(getattr(t, "name", None) == name for t in sim.terms)
+
+
+def plugin_object(session, name: str):
+    """The handle for plugin ``name`` in this run, or None when it is not loaded."""
+    cache = session.plugin_cache
+    if name in cache:
+        return cache[name]
+    sim = session.sim
+    obj = None
+    if is_loaded(sim, name):
+        obj = _engine_object(sim, name)
+        if obj is not None and callable(getattr(obj, "set_cell_resolver", None)):
+            obj.set_cell_resolver(session.inventory.view)      # cells handed back are CellG views
+        if obj is None:
+            factory = ON_DEMAND.get(name)
+            obj = factory(session) if factory else LoadedPlugin(name)
+    cache[name] = obj
+    return obj
+
+
+def _engine_object(sim, name):
+    for t in sim.terms:
+        if getattr(t, "name", None) == name:
+            fn = getattr(t, "python_plugin", None)
+            return fn(sim) if callable(fn) else t
+    objs = getattr(sim, "plugin_objects", None)
+    if isinstance(objs, dict) and objs.get(name) is not None:
+        return objs[name]
+    return None
+
+
+class LoadedPlugin:
+    """A loaded plugin with no Python-side object in this engine yet."""
+
+    def __init__(self, name):
+        self._name = name
+
+    def __getattr__(self, attr):
+        if attr.startswith("__"):
+            raise AttributeError(attr)
+        raise NotSupportedYet(f"{self._name}Plugin.{attr}: the {self._name} plugin's Python interface is "
+                                  f"not supported yet")
+
+    def __repr__(self):
+        return f"<{self._name}Plugin (no Python interface yet)>"
+
+
+# ---------------------------------------------------------------- on-demand trackers
+class _LatticePlugin:
+    name = ""
+
+    def __init__(self, session):
+        self._session = session
+        self._key = None
+        self._data = None
+
+    @property
+    def _sim(self):
+        return self._session.sim
+
+    def _cached(self, build):
+        key = lattice_key(self._sim, self._session.inventory.writes)
+        if self._key != key:
+            self._data = build()
+            self._key = key
+        return self._data
+
+    def __repr__(self):
+        return f"<{self.name}Plugin (on demand from the lattice)>"
+
+
+class VolumeTrackerPlugin(_LatticePlugin):
+    name = "VolumeTracker"
+
+    def step(self):
+        """CompuCell3D destroys emptied cells here; the engine's write path already did."""
+
+
+class CenterOfMassPlugin(_LatticePlugin):
+    name = "CenterOfMass"
+
+
+class NeighborTrackerPlugin(_LatticePlugin):
+    """Neighbours of a cell with the common surface area: the number of first-order
+    pixel-pair contacts (cc3d-semantics §5.5), Medium as ``None``."""
+    name = "NeighborTracker"
+
+    def _table(self):
+        def build():
+            from cpm.energy.base import neighbor_pairs
+            from cpm.neighbors import offsets
+            sim = self._sim
+            lat = sim.lattice
+            off = offsets(1, lat.dims).astype(np.int64)
+            a, b, _ = neighbor_pairs(lat.field, lat.dims, lat.periodic_arr, off)
+            m = a != b
+            a, b = a[m].astype(np.int64), b[m].astype(np.int64)
+            key = a * (int(b.max(initial=0)) + 1) + b
+            keys, counts = np.unique(key, return_counts=True)
+            nb = int(b.max(initial=0)) + 1
+            table = defaultdict(list)
+            for k, c in zip(keys.tolist(), counts.tolist()):
+                table[k // nb].append((k % nb, c))
+            return table
+        return self._cached(build)
+
+    def neighbor_data(self, cell):
+        """[(neighbour cell or None, common surface area), ...], Medium first, then ascending id."""
+        cid = cell_id_of(cell, "neighbor data")
+        inv = self._session.inventory
+        return [(inv.view(n), a) for n, a in self._table().get(cid, [])]
+
+    def getCommonSurfaceArea(self, cell, neighbor):
+        nid = cell_id_of(neighbor)
+        for n, a in self._table().get(cell_id_of(cell), []):
+            if n == nid:
+                return a
+        return 0
+
+
+class PixelTrackerData:
+    """CompuCell3D's ``PixelTrackerData``: ``.pixel`` (a Point3D)."""
+    __slots__ = ("pixel",)
+
+    def __init__(self, x, y, z):
+        self.pixel = Point3D(x, y, z)
+
+    def __repr__(self):
+        return f"PixelTrackerData({self.pixel})"
+
+
+class PixelTrackerPlugin(_LatticePlugin):
+    name = "PixelTracker"
+
+    def _by_cell(self):
+        def build():
+            f = self._sim.lattice.field
+            order = np.argsort(f, kind="stable")
+            ids = f[order]
+            cuts = np.flatnonzero(np.diff(ids)) + 1
+            starts = np.concatenate(([0], cuts))
+            return {int(ids[s]): order[s:e] for s, e in zip(starts, np.concatenate((cuts, [len(ids)])))}
+        return self._cached(build)
+
+    def pixel_indices(self, cell) -> np.ndarray:
+        """cpm extension: flat indices of the cell's pixels, ascending."""
+        return self._by_cell().get(cell_id_of(cell, "pixels"), np.zeros(0, dtype=np.int64))
+
+    def pixel_data(self, cell):
+        x, y, z = self._sim.lattice.coords(self.pixel_indices(cell))
+        return [PixelTrackerData(a, b, c) for a, b, c in zip(x.tolist(), y.tolist(), z.tolist())]
+
+    def getPixelTrackerData(self, data):
+        return data
+
+
+class BoundaryPixelTrackerPlugin(PixelTrackerPlugin):
+    """Pixels of a cell with at least one neighbour (of the given order; default 1) not in the cell."""
+    name = "BoundaryPixelTracker"
+
+    def boundary_pixel_data(self, cell, neighbor_order=-1):
+        from cpm.neighbors import neighbor_index, offsets
+        sim = self._sim
+        lat = sim.lattice
+        order = 1 if neighbor_order is None or neighbor_order <= 0 else int(neighbor_order)
+        off = offsets(order, lat.dims).astype(np.int64)
+        cid = cell_id_of(cell, "boundary pixels")
+        idx = self.pixel_indices(cell)
+        nx, ny, nz = lat.dims
+        per = lat.periodic_arr
+        x, y, z = lat.coords(idx)
+        edge = np.zeros(len(idx), dtype=bool)
+        for dx, dy, dz in off:
+            coords, ok = [], np.ones(len(idx), dtype=bool)
+            for c, d, n, p in ((x, dx, nx, per[0]), (y, dy, ny, per[1]), (z, dz, nz, per[2])):
+                q = c + d
+                if p:
+                    q = q % n
+                else:
+                    ok &= (q >= 0) & (q < n)
+                coords.append(q)
+            qi = coords[0] + nx * (coords[1] + ny * coords[2])
+            nb = np.where(ok, lat.field[np.where(ok, qi, 0)], cid)
+            edge |= ok & (nb != cid)
+        xs, ys, zs = x[edge], y[edge], z[edge]
+        return [PixelTrackerData(a, b, c) for a, b, c in zip(xs.tolist(), ys.tolist(), zs.tolist())]
+
+
+class MomentOfInertiaPlugin(_LatticePlugin):
+    name = "MomentOfInertia"
+
+    def getSemiaxes(self, cell):
+        raise NotImplementedError("MomentOfInertiaPlugin.getSemiaxes is not supported yet "
+                                  "(cell.iXX ... cell.iYZ are)")
+
+
+ON_DEMAND = {
+    "VolumeTracker": VolumeTrackerPlugin,
+    "CenterOfMass": CenterOfMassPlugin,
+    "NeighborTracker": NeighborTrackerPlugin,
+    "PixelTracker": PixelTrackerPlugin,
+    "BoundaryPixelTracker": BoundaryPixelTrackerPlugin,
+    "MomentOfInertia": MomentOfInertiaPlugin,
+}

@@ -1,0 +1,186 @@
+"""Running a ``.cc3d`` project's main Python script as CompuCell3D does.
+
+CompuCell3D's ``sim_runner.run_cc3d_project`` reads the project, puts
+``<project folder>/Simulation`` at the front of ``sys.path``, compiles the
+PythonScript and ``exec``s it inside ``sim_runner`` (so ``__name__`` is
+``cc3d.CompuCellSetup.sim_runner``, not ``"__main__"``, and the script sees
+``sys``, ``traceback``, ``os.path``'s names, ``CompuCellSetup`` and ``CompuCell``
+without importing them).  :func:`exec_project` does the same, with two kindnesses:
+``__file__`` is the script's own path, and one namespace serves as globals and locals
+(so functions defined in the script see its top-level names).
+
+Steppable modules are imported the way CompuCell3D's RollbackImporter lets them be: a
+relative import in the main script or in a top-level project module (``from
+.XSteppables import X``) resolves against the project's Simulation folder.  Modules
+imported from the project folder are dropped from ``sys.modules`` afterwards, so a
+second run (CC3DCaller in a loop) imports them afresh.
+
+:func:`run_project` is ``cpm run project.cc3d`` for projects whose script does more
+than call ``CompuCellSetup.run()``.
+"""
+from __future__ import annotations
+
+import builtins
+import os
+import os.path
+import sys
+import time
+import traceback
+import types
+from contextlib import contextmanager
+
+from . import compucellsetup as setup
+
+_OWN_DIRS = tuple(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), d) + os.sep
+                  for d in ("steppables", "cpm", "cc3dml"))
+
+
+# ----------------------------------------------------------------------------- imports
+@contextmanager
+def project_imports(project_folder, script_dir):
+    sim_dir = os.path.join(project_folder, "Simulation")
+    added = []
+    for d in (sim_dir, script_dir):
+        if d and d not in sys.path[:len(added) + 1]:
+            sys.path.insert(len(added), d)
+            added.append(d)
+    before = set(sys.modules)
+    real_import = builtins.__import__
+
+    def cc3d_import(name, globals=None, locals=None, fromlist=(), level=0):
+        if level > 0 and not (globals or {}).get("__package__"):
+            # a relative import where Python has no package to resolve it against: the main script
+            # or a top-level module of the project. CompuCell3D imports steppable modules absolutely.
+            if name:
+                return real_import(name, globals, locals, fromlist, 0)
+            ns = types.SimpleNamespace()
+            for n in fromlist or ():
+                setattr(ns, n, real_import(n, globals, locals, (), 0))
+            return ns
+        return real_import(name, globals, locals, fromlist, level)
+
+    builtins.__import__ = cc3d_import
+    try:
+        yield
+    finally:
+        builtins.__import__ = real_import
+        for d in added:
+            try:
+                sys.path.remove(d)
+            except ValueError:
+                pass
+        root = os.path.realpath(project_folder) + os.sep
+        for name in set(sys.modules) - before:
+            f = getattr(sys.modules.get(name), "__file__", None)
+            if f and os.path.realpath(f).startswith(root):
+                del sys.modules[name]
+
+
+def script_namespace(script_path):
+    import posixpath
+    from . import compucell
+    ns = {k: getattr(os.path, k) for k in getattr(os.path, "__all__", dir(posixpath)) if not k.startswith("_")}
+    ns.update({
+        "__name__": "cc3d.CompuCellSetup.sim_runner",
+        "__file__": script_path,
+        "__builtins__": builtins,
+        "__doc__": None,
+        "sys": sys,
+        "traceback": traceback,
+        "CompuCellSetup": setup,
+        "CompuCell": compucell,
+    })
+    return ns
+
+
+def exec_project(cc3d_path):
+    """Exec the project's main script (persistent globals already set up by the caller)."""
+    from cc3dml.project import load_project
+    path = os.path.abspath(os.fspath(cc3d_path))
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"project file not found: {path}")
+    project = load_project(path)
+    pg = setup.persistent_globals
+    pg.simulation_file_name = path
+    script = project.python_script
+    if script is None:
+        # an XML-only project: run it as CompuCell3D's default script would
+        setup.run()
+        return project
+    with open(script) as f:
+        source = f.read()
+    code = compile(source, script, "exec")
+    with project_imports(project.folder, os.path.dirname(script)):
+        exec(code, script_namespace(script))
+    return project
+
+
+# ----------------------------------------------------------------------------- error reports
+def user_traceback(e) -> str:
+    """The traceback without this package's own frames (unless every frame is ours)."""
+    frames = traceback.extract_tb(e.__traceback__)
+    user = [f for f in frames if not os.path.abspath(f.filename).startswith(_OWN_DIRS)]
+    lines = ["Traceback (most recent call last):\n"]
+    lines += traceback.format_list(user or frames)
+    lines += traceback.format_exception_only(type(e), e)
+    return "".join(lines)
+
+
+def report_error(e, pg, stream=None) -> None:
+    stream = stream or sys.stderr
+    where = pg.error[1] if pg.error is not None and pg.error[0] is e else None
+    mcs = pg.result.mcs if pg.result is not None else None
+    if where:
+        print(f"error: steppable {where} raised {type(e).__name__} (after {mcs} completed MCS)", file=stream)
+    else:
+        print(f"error: the project's Python script raised {type(e).__name__}", file=stream)
+    print(user_traceback(e), file=stream, end="")
+
+
+# ----------------------------------------------------------------------------- cpm run
+def run_project(path, args, out) -> int:
+    """``cpm run project.cc3d`` for a project with Python: exit status."""
+    from cc3dml.errors import ModelErrors
+    from .compat import aliases
+    from .returns import write_return_object
+
+    opts = setup.RunOptions(sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
+                            steps=args.steps, out=out, progress=not args.quiet, quiet=args.quiet,
+                            snapshot_every=args.snapshot_every or 0)
+    t0 = time.perf_counter()
+    with aliases():
+        setup.resetGlobals()
+        pg = setup.persistent_globals
+        pg.cpm_options = opts
+        pg.set_output_dir(out)
+        try:
+            exec_project(path)
+        except ModelErrors as e:
+            print(e.render(), file=sys.stderr)
+            return 1
+        except SystemExit as e:
+            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+            if pg.run_called and pg.session is not None:
+                write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
+            return code
+        except Exception as e:
+            report_error(e, pg)
+            if pg.run_called and pg.session is not None and pg.error is None:
+                # the simulation finished, the script failed afterwards: keep what was computed
+                pg.error = (e, "the main script after CompuCellSetup.run()")
+                setup.write_run_folder(pg, out)
+            if pg.session is not None:
+                print(f"outputs so far in {out}/", file=sys.stderr)
+            return 1
+        if not pg.run_called:
+            print(f"error: {path}: the project's Python script never called CompuCellSetup.run(), so nothing ran",
+                  file=sys.stderr)
+            return 1
+        # the script may set the return object after run() returned
+        write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
+        summary, result = pg.summary, pg.result
+    if not args.quiet and summary is not None:
+        from cpm.commands.run import print_summary
+        print_summary(summary, out, time.perf_counter() - t0)
+    from cpm.commands.run import replay_status
+    return replay_status(result)
