@@ -68,29 +68,42 @@ def type_colors(n_types: int) -> np.ndarray:
     return cols
 
 
+def field_image(sim, z: int = 0, scale: int | None = None) -> np.ndarray:
+    """RGB image (x right, y up) of one z-plane: cells coloured by type, one-sub-pixel black
+    borders between different cells; each lattice site becomes scale × scale pixels."""
+    grid = np.asarray(sim.lattice.grid[:, :, z])
+    nx, ny = grid.shape
+    if scale is None:
+        scale = max(1, min(8, 800 // max(nx, ny)))
+    types = sim.cells.ci[grid, 0]
+    img = type_colors(sim.n_types)[types]                       # (nx, ny, 3)
+    big = np.repeat(np.repeat(img, scale, axis=0), scale, axis=1)
+    g = np.repeat(np.repeat(grid, scale, axis=0), scale, axis=1)
+    edge = np.zeros(g.shape, dtype=bool)
+    edge[:-1, :] |= g[:-1, :] != g[1:, :]
+    edge[:, :-1] |= g[:, :-1] != g[:, 1:]
+    big[edge] = 0.0
+    return np.transpose(big, (1, 0, 2))[::-1]                   # rows = y from the top
+
+
 def render_field(sim, path, z: int = 0, title: str | None = None) -> None:
-    """PNG of one z-plane: cells coloured by type, borders between cells in black."""
+    """PNG of one z-plane, coloured by type with cell borders, legend of type names."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    grid = sim.lattice.grid[:, :, z]
-    types = sim.cells.ci[grid, 0]
-    img = type_colors(sim.n_types)[types]
-    border = np.zeros(grid.shape, dtype=bool)
-    border[1:, :] |= grid[1:, :] != grid[:-1, :]
-    border[:, 1:] |= grid[:, 1:] != grid[:, :-1]
-    img[border] = 0.0
-    nx, ny = grid.shape
-    fig, ax = plt.subplots(figsize=(6, 6 * ny / max(nx, 1)), dpi=max(100, min(300, int(2 * max(nx, ny) / 6))))
-    ax.imshow(np.transpose(img, (1, 0, 2)), origin="lower", interpolation="nearest")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    nx, ny = sim.lattice.dims[0], sim.lattice.dims[1]
+    img = field_image(sim, z)
+    fig, ax = plt.subplots(figsize=(6.4, 6.4 * ny / max(nx, 1) + 0.4), dpi=130)
+    ax.imshow(img, extent=(0, nx, 0, ny), interpolation="nearest")
+    ax.set_xlabel("x (pixels)")
+    ax.set_ylabel("y (pixels)")
     if title:
         ax.set_title(title)
-    handles = [matplotlib.patches.Patch(color=type_colors(sim.n_types)[t], label=n)
+    cols = type_colors(sim.n_types)
+    handles = [matplotlib.patches.Patch(facecolor=cols[t], edgecolor="k", label=n)
                for t, n in sorted(sim.type_names.items()) if t > 0]
     if handles:
-        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.8)
+        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
