@@ -3,7 +3,7 @@ NeighborTracker, PixelTracker, BoundaryPixelTracker, MomentOfInertia (§5)."""
 from __future__ import annotations
 
 from ..context import element_children
-from ..spec import SurfaceTrackerParams
+from ..spec import BoundaryPixelTrackerParams, SurfaceTrackerParams
 from .base import ElementParser
 
 
@@ -39,12 +39,41 @@ def parse_surface_tracker(el, ctx):
     return params
 
 
+def parse_boundary_pixel_tracker(el, ctx):
+    """NeighborOrder (default 1) or Depth (a distance; wins, as in CompuCell3D), and
+    ``<ExtraBoundary NeighborOrder=.../>`` entries for extra boundary sets."""
+    ctx.check_children(el, ("Depth", "NeighborOrder", "ExtraBoundary"), "the BoundaryPixelTracker plugin")
+    params = BoundaryPixelTrackerParams()
+    depth_el = ctx.first(el, "Depth")
+    order_el = ctx.first(el, "NeighborOrder")
+    if depth_el is not None:
+        d = ctx.float_text(depth_el, "BoundaryPixelTracker Depth", positive=True)
+        params.depth = d
+        n = ctx.order_from_distance(depth_el, d, "BoundaryPixelTracker Depth")
+        if n is not None:
+            params.neighbor_order = n
+        if order_el is not None:
+            ctx.warn(order_el, "BoundaryPixelTracker NeighborOrder is ignored because Depth is given "
+                               "(CompuCell3D uses Depth)")
+    elif order_el is not None:
+        n = ctx.int_text(order_el, "BoundaryPixelTracker NeighborOrder", unsigned=True, minimum=1)
+        if n is not None:
+            params.neighbor_order = n
+    extra = []
+    for e in ctx.children(el, "ExtraBoundary"):
+        n = ctx.int_attr(e, "NeighborOrder", unsigned=True, minimum=1)
+        if n is not None and n not in extra:
+            extra.append(n)
+    params.extra_orders = tuple(sorted(extra))
+    return params
+
+
 PARSERS = [
     ElementParser(name="VolumeTracker", parse=_no_params()),
     ElementParser(name="CenterOfMass", parse=_no_params(), requires=("VolumeTracker",)),
     ElementParser(name="SurfaceTracker", parse=parse_surface_tracker),
     ElementParser(name="NeighborTracker", parse=_no_params(("CheckLatticeSanityFrequency",))),
     ElementParser(name="PixelTracker", parse=_no_params(("TrackMedium", "FullInitAtStart"))),
-    ElementParser(name="BoundaryPixelTracker", parse=_no_params(("Depth", "NeighborOrder"))),
+    ElementParser(name="BoundaryPixelTracker", parse=parse_boundary_pixel_tracker),
     ElementParser(name="MomentOfInertia", parse=_no_params(), requires=("CenterOfMass",)),
 ]

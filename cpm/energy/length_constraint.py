@@ -27,11 +27,20 @@ its type is used instead (λ stored as float32 there, as in CompuCell3D).
 Precision: CompuCell3D ≤ 4.4.0 evaluated the 2D lengths through float32 casts
 (``sqrt((float)(½(I1+I2) + ½·sqrtf((float)D)) / (float)V)``); 4.4.1+ (commit 3ba5146b)
 uses doubles.  Both are implemented; ``Semantics.length_constraint_float32`` selects the
-float32 one, so runs of old projects (and CompuCell3D's recorded traces, made by a float
-build) reproduce the old numbers: with λ = 20 and |L − L_T| ≈ 10, one float32 ulp of L
-moves ΔE by ≈ 1e-3, more than the 3e-4 tolerance of a TestRun.  The 3D formula was
-always double.  Lengths are computed for every cell, also with λ = 0, because
-CompuCell3D does so (in 3D a NaN length then zeroes the attempt's ΔE).
+float32 one.  It is worth having: with λ = 20 and |L − L_T| ≈ 10 one float32 ulp of L moves
+ΔE by ≈ 1e-3, more than a TestRun's 3e-4, and CompuCell3D's recorded traces were made by a
+float build.  Rounding to float32 is sensitive to the last bits of the double tensor (ties
+are frequent: ½(I1+I2) is often a short binary fraction), so the float32 path does not use
+the exact sums: the term keeps CompuCell3D's own incremental double tensor (an ``after``
+hook replaying the MomentOfInertia watcher operation for operation) and evaluates the
+after-tensor with CompuCell3D's incremental formulas.  With that the float-era traces are
+reproduced to the CSV's 6 decimals.  The double path (4.4.1+) and the 3D formula (double in
+every version) use the exact int64 sums of the inertia tracker.  Lengths are computed for
+every cell, also with λ = 0, because CompuCell3D does so (in 3D a NaN length then zeroes
+the attempt's ΔE).  On periodic lattices both CompuCell3D and this term use raw pixel
+coordinates (no unwrapping), so a cell crossing a periodic boundary gets a meaningless
+length, as in CompuCell3D (the float32 path mixes in CenterOfMass's shifted sums exactly as
+CompuCell3D's MomentOfInertia does).
 """
 from __future__ import annotations
 
@@ -465,6 +474,11 @@ class LengthConstraintTerm:
         return float(self.sim.cells.cf[_cell_id(cell), LEN_MINOR])
 
     set_length_constraint_data = setLengthConstraintData
+
+    def _params(self, cell):
+        """The (λ, target, minor) the kernel uses for a cell (per cell, else its type's row)."""
+        lam, tgt, minor = _cell_params(_cell_id(cell), self.sim.cells.ci, self.sim.cells.cf, self.T)
+        return float(lam), float(tgt), float(minor)
 
     # ---- plain-numpy total (tests)
     def lengths(self, sim, cell_id: int, field=None):
