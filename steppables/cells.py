@@ -112,7 +112,13 @@ class CellG:
 
     def _com(axis):
         def getter(self):
-            return float(self._inv.sim.com(self._id)[axis])
+            sim = self._inv.sim
+            V = int(sim.cells.ci[self._id, VOLUME])      # Python numbers: numpy scalar mixing is slow
+            if V <= 0:
+                return 0.0
+            if "com" in sim.trackers:
+                return float(sim.cells.cf[self._id, XCM + axis]) / V
+            return self._inv.lattice_coordinate_sum(self._id, axis) / V
         return getter
 
     xCOM = property(_com(0), _read_only("xCOM"))
@@ -224,6 +230,8 @@ class CellInventory:
         self._dicts: dict[int, dict] = {}
         self._lattice_cache = None          # (key, per-cell surfaces) when no tracker keeps them
         self.writes = 0                     # pixel writes made from Python (cache keys of lattice queries)
+        self._sums_cache = None
+        self._coords = None
 
     # ---------------------------------------------------------------- views
     def view(self, cell_id):
@@ -270,9 +278,9 @@ class CellInventory:
 
     def lattice_surface(self, cell_id):
         """Surface counted from the lattice (when no SurfaceTracker is compiled in)."""
-        from cpm.energy.base import surfaces_from_lattice
         key = self._field_key()
         if self._lattice_cache is None or self._lattice_cache[0] != key:
+            from cpm.energy.base import surfaces_from_lattice
             sim = self.sim
             lat = sim.lattice
             s = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, sim.surface_offsets,
@@ -280,10 +288,19 @@ class CellInventory:
             self._lattice_cache = (key, s)
         return int(self._lattice_cache[1][cell_id])
 
-    def lattice_coordinate_sum(self, cell_id, col):
-        lat = self.sim.lattice
-        idx = np.nonzero(lat.field == cell_id)[0]
-        return float(lat.coords(idx)[col].sum())
+    def lattice_coordinate_sum(self, cell_id, axis):
+        """Σ of the cell's pixel coordinates on ``axis`` (plain sums: no CenterOfMass tracker is
+        compiled in; CompuCell3D would report 0 then).  One pass over the lattice for all cells,
+        cached until the lattice changes."""
+        key = self._field_key()
+        if self._sums_cache is None or self._sums_cache[0] != key:
+            lat = self.sim.lattice
+            n = self.sim.cells.capacity
+            if self._coords is None:
+                self._coords = [c.astype(np.float64) for c in lat.coords(np.arange(lat.n_sites, dtype=np.int64))]
+            sums = [np.bincount(lat.field, weights=c, minlength=n) for c in self._coords]
+            self._sums_cache = (key, sums)
+        return float(self._sums_cache[1][axis][cell_id])
 
     def inertia(self, cell_id):
         """(iXX, iYY, iZZ, iXY, iXZ, iYZ) with CompuCell3D's convention (§5.4)."""

@@ -18,7 +18,7 @@ def configure_simulation():
 
     potts = root.ElementCC3D("Potts")
     potts.ElementCC3D("Dimensions", {"x": 80, "y": 80, "z": 1})
-    potts.ElementCC3D("Steps", {}, 400)
+    potts.ElementCC3D("Steps", {}, 1000)
     potts.ElementCC3D("Temperature", {"id": "temperature"}, 10.0)
     potts.ElementCC3D("NeighborOrder", {}, 2)
     potts.ElementCC3D("Boundary_x", {}, "NoFlux")

@@ -11,7 +11,14 @@ class CellSortInitializer(SteppableBasePy):
         SteppableBasePy.__init__(self, frequency)
 
     def start(self):
-        rng = random.Random(self.shared_steppable_vars.get("layout_seed", 7))
+        # a batch driver (CC3DCaller(sim_input=...)) may change the run: temperature through the
+        # XML (steering, applied at the end of MCS 0), the length with set_max_mcs, the layout
+        params = self.external_input or {}
+        if "temperature" in params:
+            self.get_xml_element("temperature").cdata = params["temperature"]
+        if "steps" in params:
+            self.set_max_mcs(params["steps"])
+        rng = random.Random(params.get("layout_seed", 7))
         side = 5
         cx, cy, r = self.dim.x // 2, self.dim.y // 2, 0.4 * self.dim.x
         for x0 in range(0, self.dim.x - side + 1, side):
