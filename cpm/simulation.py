@@ -127,15 +127,13 @@ class Simulation:
         self.K = load_kernels(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
         self.TP = tuple(tk.params for tk in self.term_kernels)
         self.term_out = np.zeros(max(len(self.term_kernels), 1), dtype=np.float64)
-        # boundary set: all-zero counts and an empty set are exact for an all-Medium lattice;
-        # from then on set_pixel keeps them (rebuild_boundary only after loading a state)
-        n = self.lattice.n_sites
-        if self.sampler == "boundary":
-            self._bnd = (np.zeros(n, dtype=np.uint16), np.full(n, -1, dtype=np.int64),
-                         np.zeros(n, dtype=np.int64), np.zeros(1, dtype=np.int64))
-        else:
-            self._bnd = (np.zeros(1, dtype=np.uint16), np.full(1, -1, dtype=np.int64),
-                         np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64))
+        # boundary sampler: the set of active (site, neighbour) pairs.  Empty is exact for an
+        # all-Medium lattice; from then on set_pixel keeps it (rebuild after loading a state
+        # or changing which cells are frozen).
+        n = self.lattice.n_sites * len(self.copy_offsets) if self.sampler == "boundary" else 1
+        idx_t = np.int32 if n < 2 ** 31 - 1 else np.int64
+        self._bnd = (_reverse_offsets(self.copy_offsets), np.full(n, -1, dtype=idx_t),
+                     np.zeros(n, dtype=idx_t), np.zeros(1, dtype=np.int64))
         self.setup_seconds = time.perf_counter() - t0
         self.compile_seconds = 0.0
 
@@ -150,6 +148,12 @@ class Simulation:
     @property
     def A(self):
         return (self.acc, self.temp_by_type)
+
+    def rebuild_boundary(self):
+        """Recompute the boundary sampler's active pairs (after a change of cell types that
+        changes which cells are frozen, or after loading a lattice by other means)."""
+        if self.sampler == "boundary":
+            self.K.rebuild_boundary(self.S)
 
     def refresh_params(self):
         """Re-read term parameter tuples (after a term replaced one of its arrays).  The
@@ -295,3 +299,12 @@ class Simulation:
 
 
 _NO_TRACE = np.zeros((0, 10), dtype=np.float64)
+
+
+def _reverse_offsets(off: np.ndarray) -> np.ndarray:
+    """rev[k] = index of the offset −off[k] (neighbour shells are symmetric)."""
+    rev = np.empty(len(off), dtype=np.int64)
+    for k, o in enumerate(off):
+        m = np.nonzero((off == -o).all(axis=1))[0]
+        rev[k] = m[0]
+    return rev

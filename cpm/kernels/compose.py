@@ -195,7 +195,7 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
     if "inertia" in trackers:
         b += ["        inertia_change(ci, old, x, y, z, -1)"]
     if sampler == "boundary":
-        b += ["    boundary_update(idx, old, new, S)"]
+        b += ["    boundary_update(idx, x, y, z, S)"]
     for i, t in enumerate(terms):
         if t.after:
             b.append(f"    term{i}_after(idx, x, y, z, new, old, S, TP[{i}])")
@@ -212,7 +212,7 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
     inl = "_inl" if os.environ.get("CPM_INLINE_TEMPLATE", "1") == "1" else "_jit"
     for fn in ("cell_temperature", "effective_temperature", "acceptance", "copy_target", "evaluate_at",
                "delta_energy", "constraint_energy", "set_pixel_at", "set_pixel", "boundary_update",
-               "boundary_membership"):
+               "pair_membership", "pair_active"):
         lines.append(f"{fn} = {inl}({fn})")
     for fn in ("_evaluate", "_sweep_exact", "_sweep_boundary", "_set_pixels", "_rebuild_boundary",
                "_detach_S", "_detach_TP", "_detach_A"):

@@ -20,7 +20,8 @@ Engine state tuple S (fixed layout):
     0 field int32[N]      1 dims int64[3]      2 periodic int64[3]
     3 ci int64[c,NI]      4 cf float64[c,NF]   5 cp float32[c,NP]
     6 copy_off int64[k,3] 7 frozen uint8[types]
-    8 bnd_count uint16[N]  9 bnd_pos int64[N]   10 bnd_list int64[N]  11 bnd_size int64[1]
+    8 rev_k int64[k] (index of the opposite offset)
+    9 pair_pos int[N·k]  10 pair_list int[N·k]  11 pair_count int64[1]   (boundary sampler)
     12 surf_off int64[m,3]
 Public entry points (``sweep_exact``, ``sweep_boundary``, ``set_pixels``,
 ``rebuild_boundary``, ``evaluate``, ``constraint_value``) are generated wrappers around the
@@ -201,22 +202,21 @@ def _sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
 
 
 def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
-    """One MCS of ``n_attempts`` attempts, simulating only those whose source has an
-    unlike copy neighbour (the boundary set B).
+    """One MCS of ``n_attempts`` attempts, simulating only those that can change anything.
 
-    Attempts whose source is outside B are no-ops whatever the draws, so their number
-    before the next source in B is geometric with p = |B| / N; the source is then
-    uniform over B.  Memorylessness lets p be recomputed after every copy.  Same
-    Markov chain in distribution as ``sweep_exact``.
-    stats: int64[4] += (accepted, energy evaluations, 0, attempts on B).
+    An attempt is a uniform (source site, neighbour index k) pair among N·nk.  It can
+    copy only when the pair is *active*: source and target in different cells, neither
+    frozen, target on the lattice.  The sampler keeps the set E of active pairs, so the
+    number of no-op attempts before the next active one is geometric with
+    p = |E| / (N·nk), and that pair is uniform over E.  Memorylessness lets p be
+    recomputed after every copy.  Same Markov chain in distribution as ``sweep_exact``.
+    stats: int64[4] += (accepted, energy evaluations, 0, active attempts).
     """
     field = S[0]
-    ci = S[3]
-    frozen = S[7]
     nk = S[6].shape[0]
     blist = S[10]
     bsize = S[11]
-    n_sites = field.shape[0]
+    n_pairs = field.shape[0] * nk
     nx = S[1][0]
     ny = S[1][1]
     nxy = nx * ny
@@ -225,27 +225,20 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
         nb = bsize[0]
         if nb == 0:
             break
-        g = rng_geometric(rng, nb / n_sites)
+        g = rng_geometric(rng, nb / n_pairs)
         if g >= remaining:
             break
         remaining -= g + 1
-        src = blist[rng_integer(rng, 0, nb - 1)]
+        e = blist[rng_integer(rng, 0, nb - 1)]
+        src = e // nk
+        k = e - src * nk
         stats[3] += 1
         new = field[src]
-        if new != 0 and frozen[ci[new, TYPE]] != 0:
-            continue
-        k = rng_integer(rng, 0, nk - 1)
         x = src % nx
         y = (src // nx) % ny
         z = src // nxy
         tgt, tx, ty, tz = copy_target(x, y, z, k, S)
-        if tgt < 0:
-            continue
         old = field[tgt]
-        if old == new:
-            continue
-        if old != 0 and frozen[ci[old, TYPE]] != 0:
-            continue
         dE, T, P = evaluate_at(tgt, tx, ty, tz, new, old, S, TP, A, out)
         stats[1] += 1
         ok = P >= 1.0
@@ -265,80 +258,83 @@ def _set_pixels(indices, new, S, TP):
         set_pixel(indices[i], new, S, TP)
 
 
+def pair_active(src, tgt, S):
+    """A copy attempt src → tgt can change the lattice: different cells, neither frozen."""
+    field = S[0]
+    ci = S[3]
+    frozen = S[7]
+    a = field[src]
+    b = field[tgt]
+    if a == b:
+        return False
+    if a != 0 and frozen[ci[a, TYPE]] != 0:
+        return False
+    if b != 0 and frozen[ci[b, TYPE]] != 0:
+        return False
+    return True
+
+
 def _rebuild_boundary(S):
-    """Recompute the boundary set from scratch (after loading a state)."""
+    """Recompute the active-pair set from scratch (after loading a state or changing types)."""
     field = S[0]
     off = S[6]
     dims = S[1]
     per = S[2]
-    cnt = S[8]
     pos = S[9]
     blist = S[10]
     bsize = S[11]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
+    nk = off.shape[0]
     nb = 0
     for idx in range(field.shape[0]):
         x = idx % nx
         y = (idx // nx) % ny
         z = idx // (nx * ny)
-        c = 0
-        for k in range(off.shape[0]):
+        for k in range(nk):
+            e = idx * nk + k
+            pos[e] = -1
             q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, nz, per[0], per[1], per[2])
-            if q >= 0 and field[q] != field[idx]:
-                c += 1
-        cnt[idx] = c
-        if c > 0:
-            pos[idx] = nb
-            blist[nb] = idx
-            nb += 1
-        else:
-            pos[idx] = -1
+            if q >= 0 and pair_active(idx, q, S):
+                pos[e] = nb
+                blist[nb] = e
+                nb += 1
     bsize[0] = nb
 
 
-def boundary_update(idx, old, new, S):
-    """Unlike-neighbour counts and B membership after site idx changed old → new."""
-    field = S[0]
+def boundary_update(idx, x, y, z, S):
+    """Active pairs after site idx changed: its own nk pairs and the reverse pair of each neighbour."""
     off = S[6]
     dims = S[1]
     per = S[2]
-    cnt = S[8]
-    nx = dims[0]
-    ny = dims[1]
-    x = idx % nx
-    y = (idx // nx) % ny
-    z = idx // (nx * ny)
-    for k in range(off.shape[0]):
-        q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, dims[2], per[0], per[1], per[2])
+    rev = S[8]
+    nk = off.shape[0]
+    for k in range(nk):
+        q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
+                           per[0], per[1], per[2])
         if q < 0:
             continue
-        s = field[q]
-        d = (1 if s != new else 0) - (1 if s != old else 0)
-        if d != 0:
-            cnt[idx] += d
-            cnt[q] += d
-            boundary_membership(q, S)
-    boundary_membership(idx, S)
+        pair_membership(idx * nk + k, pair_active(idx, q, S), S)
+        pair_membership(q * nk + rev[k], pair_active(q, idx, S), S)
 
 
-def boundary_membership(idx, S):
-    cnt = S[8]
+def pair_membership(e, active, S):
+    """O(1) insert into / remove from the active-pair list (swap with the last entry)."""
     pos = S[9]
     blist = S[10]
     bsize = S[11]
-    p = pos[idx]
-    if cnt[idx] > 0:
+    p = pos[e]
+    if active:
         if p < 0:
             n = bsize[0]
-            blist[n] = idx
-            pos[idx] = n
+            blist[n] = e
+            pos[e] = n
             bsize[0] = n + 1
     elif p >= 0:
         n = bsize[0] - 1
         last = blist[n]
         blist[p] = last
         pos[last] = p
-        pos[idx] = -1
+        pos[e] = -1
         bsize[0] = n

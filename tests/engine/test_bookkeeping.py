@@ -45,22 +45,34 @@ def check_tracked_state(sim):
                 else:
                     assert cf[c, col] == float(xyz[axis].sum())
     if sim.sampler == "boundary":
-        cnt, pos, blist, bsize = sim._bnd
-        members = set(blist[: bsize[0]].tolist())
-        assert len(members) == bsize[0]
-        off = sim.copy_offsets
-        per = lat.periodic_arr
-        for idx in range(lat.n_sites):
-            x, y, z = (int(v) for v in lat.coords(idx))
-            c = 0
-            for k in range(len(off)):
-                q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, nz, per[0], per[1], per[2])
-                if q >= 0 and lat.field[q] != lat.field[idx]:
-                    c += 1
-            assert cnt[idx] == c
-            assert (idx in members) == (c > 0)
-            if c > 0:
-                assert blist[pos[idx]] == idx
+        check_active_pairs(sim)
+
+
+def check_active_pairs(sim):
+    """The boundary sampler's set equals every (site, k) whose copy could change the lattice."""
+    lat = sim.lattice
+    rev, pos, plist, psize = sim._bnd
+    nk = len(sim.copy_offsets)
+    members = plist[: psize[0]].astype(np.int64)
+    assert len(set(members.tolist())) == psize[0]
+    assert np.array_equal(pos[members], np.arange(psize[0]))
+    expect = set()
+    ci = sim.cells.ci
+    frozen = lambda c: c != 0 and sim.frozen[ci[c, 0]]
+    nx, ny, nz = lat.dims
+    per = lat.periodic_arr
+    off = sim.copy_offsets
+    for idx in range(lat.n_sites):
+        x, y, z = (int(v) for v in lat.coords(idx))
+        for k in range(nk):
+            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, nz, per[0], per[1], per[2])
+            a, b = lat.field[idx], lat.field[q] if q >= 0 else -1
+            if q >= 0 and a != b and not frozen(a) and not frozen(b):
+                expect.add(idx * nk + k)
+    assert set(members.tolist()) == expect
+    outside = np.ones(len(pos), dtype=bool)
+    outside[members] = False
+    assert (pos[outside] == -1).all()
 
 
 GEOMS = [((30, 28, 1), ("NoFlux", "NoFlux", "NoFlux")),
