@@ -149,6 +149,15 @@ class Simulation:
     def A(self):
         return (self.acc, self.temp_by_type)
 
+    def set_cell_type(self, cell_id: int, type_id: int) -> None:
+        """Change a cell's type (as CompuCell3D, no plugin is notified).  If that changes
+        whether the cell is frozen, the boundary sampler's active pairs are rebuilt."""
+        ci = self.cells.ci
+        old = int(ci[cell_id, TYPE])
+        ci[cell_id, TYPE] = type_id
+        if self.frozen[old] != self.frozen[type_id]:
+            self.rebuild_boundary()
+
     def rebuild_boundary(self):
         """Recompute the boundary sampler's active pairs (after a change of cell types that
         changes which cells are frozen, or after loading a lattice by other means)."""

@@ -152,7 +152,7 @@ class CellG:
         if t != value or not 0 <= t < sim.n_types or t not in sim.type_names:
             known = ", ".join(f"{i}={n}" for i, n in sorted(sim.type_names.items()))
             raise ValueError(f"cell.type = {value!r}: not a cell type of this model ({known})")
-        sim.cells.ci[self._id, TYPE] = t
+        sim.set_cell_type(self._id, t)
 
     type = property(_get_type, _set_type, doc="cell type id (writable; no plugin is notified, as in CompuCell3D)")
 

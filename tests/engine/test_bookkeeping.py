@@ -108,3 +108,18 @@ def test_cells_that_lose_every_pixel_are_destroyed():
     assert len(sim.cells) == 0          # target volume 0 wins: every cell vanished
     assert not sim.lattice.field.any()
     check_tracked_state(sim)
+
+
+def test_type_change_to_frozen_updates_the_active_pairs():
+    model = make_model((20, 20, 1), plugins=[volume("global", target=9, lam=2.0), contact()], frozen=(2,),
+                       temperature=5.0)
+    sim = Simulation(model, sampler="boundary", seed=2)
+    fill_random_cells(sim, n_cells=6, seed=3, block=3)
+    c = int(sim.cells.alive_ids()[0])
+    sim.set_cell_type(c, 2)
+    check_active_pairs(sim)
+    sim.set_cell_type(c, 1)
+    check_active_pairs(sim)
+    for _ in range(20):
+        sim.sweep()
+    check_tracked_state(sim)
