@@ -9,8 +9,9 @@ MCS it was made, and (anchors) its point and id.
 
 * formation first, only by the expanding cell: internal (same cluster) then regular.  The
   FPP-NeighborOrder neighbours of ``idx`` are scanned (unshuffled under
-  ``<TestRun/>``/``<TestOutputGenerate/>``, as CompuCell3D; otherwise in an order drawn
-  from the term's own xoshiro stream, CompuCell3D using ``rand()``); the first cell of a
+  ``<TestRun/>``/``<TestOutputGenerate/>``, as CompuCell3D; otherwise in a random order:
+  CompuCell3D shuffles with ``rand()``, here one draw from the term's own xoshiro stream
+  picks a uniformly random qualifying position, the same distribution); the first cell of a
   listed pair with free capacity (``new``'s total < maxTotal(type), both cells' links to
   the other's type < n(pair)) and no link yet is the partner, and the attempt's FPP ΔE is
   *only* that pair's ActivationEnergy.  The decision is remembered with (idx, new) and
@@ -48,14 +49,21 @@ from numba import njit
 
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
+from cpm.kernels.jit import OPTIONS, hot
 from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
 from cpm.rng import fast_integer, fast_new
+
+# The big helpers take the state and parameter tuples; a real call passes every array in
+# them (hundreds of words) and costs more than the work, so they are inlined at numba-IR
+# level into delta/after, which stay ordinary functions (compiled once, cached, shared by
+# every kernel).
+_inline = njit(inline="always", **OPTIONS)
 
 NAME = "FocalPointPlasticity"
 
 # ---- P layout
 P_CFG, P_ST, P_LI, P_LF, P_FREE, P_HEAD, P_CNT, P_TABF, P_TABI, P_TYP = range(10)
-P_OFF, P_PERM, P_RNG, P_CODE, P_CONST, P_STACK = range(10, 16)
+P_OFF, P_CAND, P_RNG, P_CODE, P_CONST, P_STACK = range(10, 16)
 # cfg int64
 C_LOCAL, C_SHUFFLE, C_LAW = 0, 1, 2
 NCFG = 3
@@ -83,14 +91,14 @@ OP_LT, OP_GT, OP_LE, OP_GE, OP_EQ, OP_NE = 14, 15, 16, 17, 18, 19
 
 
 # ============================================================================ link lists
-@njit(cache=True)
+@hot
 def _next(li, l, c):
     if li[l, L_A] == c:
         return li[l, L_NXA]
     return li[l, L_NXB]
 
 
-@njit(cache=True)
+@hot
 def _set_next(li, l, c, v):
     if li[l, L_A] == c:
         li[l, L_NXA] = v
@@ -98,14 +106,14 @@ def _set_next(li, l, c, v):
         li[l, L_NXB] = v
 
 
-@njit(cache=True)
+@hot
 def _other(li, l, c):
     if li[l, L_A] == c:
         return li[l, L_B]
     return li[l, L_A]
 
 
-@njit(cache=True)
+@hot
 def _append(li, head, cnt, kind, c, l):
     h = head[c, kind]
     if h < 0:
@@ -120,7 +128,7 @@ def _append(li, head, cnt, kind, c, l):
     cnt[c, kind] += 1
 
 
-@njit(cache=True)
+@hot
 def _unlink(li, head, cnt, kind, c, l):
     prev = -1
     h = head[c, kind]
@@ -137,12 +145,14 @@ def _unlink(li, head, cnt, kind, c, l):
     cnt[c, kind] -= 1
 
 
-@njit(cache=True)
+@hot
 def link_find(P, kind, a, b):
     """Slot of the link of ``kind`` between cells a and b (either order), or -1."""
-    li = P[2]
-    head = P[5]
-    cnt = P[6]
+    return _find(P[2], P[5], P[6], kind, a, b)
+
+
+@hot
+def _find(li, head, cnt, kind, a, b):
     c, o = a, b
     if cnt[b, kind] < cnt[a, kind]:
         c, o = b, a
@@ -154,7 +164,7 @@ def link_find(P, kind, a, b):
     return -1
 
 
-@njit(cache=True)
+@hot
 def anchor_find(P, c, anchor_id):
     li = P[2]
     l = P[5][c, K_ANC]
@@ -165,7 +175,7 @@ def anchor_find(P, c, anchor_id):
     return -1
 
 
-@njit(cache=True)
+@hot
 def link_add(P, kind, a, b, lam, l0, maxd, ea, maxnj, norder, anchor_id, ax, ay, az, mcs):
     """Create a link (b = -1 for an anchor); returns its slot, or -1 when the table is full
     (counted in st[S_OVERFLOW]; the capacity rule makes this unreachable from the kernel)."""
@@ -208,7 +218,7 @@ def link_add(P, kind, a, b, lam, l0, maxd, ea, maxnj, norder, anchor_id, ax, ay,
     return l
 
 
-@njit(cache=True)
+@hot
 def link_remove(P, l):
     st = P[1]
     li = P[2]
@@ -227,14 +237,14 @@ def link_remove(P, l):
     st[S_LIVE] -= 1
 
 
-@njit(cache=True)
+@hot
 def remove_cell_links(P, c, kind):
     head = P[5]
     while head[c, kind] >= 0:
         link_remove(P, head[c, kind])
 
 
-@njit(cache=True)
+@hot
 def _count_to_type(li, head, ci, kind, c, t):
     n = 0
     l = head[c, kind]
@@ -246,7 +256,7 @@ def _count_to_type(li, head, ci, kind, c, t):
 
 
 # ============================================================================ geometry
-@njit(cache=True)
+@hot
 def _wrap1(v, n):
     if v < 0.0:
         return v + n
@@ -255,7 +265,7 @@ def _wrap1(v, n):
     return v
 
 
-@njit(cache=True)
+@hot
 def dist_inv(x0, y0, z0, x1, y1, z1, dims, per):
     """CompuCell3D's distInvariantCM: shift point 0 to the lattice centre on periodic axes,
     move point 1 alike, wrap it once (on every axis), Euclidean length of the difference."""
@@ -271,7 +281,7 @@ def dist_inv(x0, y0, z0, x1, y1, z1, dims, per):
     return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
-@njit(cache=True)
+@hot
 def _precalc(sum_, V, p, inc, n):
     """One axis of CompuCell3D's precalculateCentroid (applied on every axis): the CM sum
     after adding (inc = +1) or removing (-1) coordinate p."""
@@ -290,7 +300,7 @@ def _precalc(sum_, V, p, inc, n):
 
 
 # ============================================================================ the law
-@njit(cache=True)
+@hot
 def _func1(f, v):
     if f == 0:
         return math.sin(v)
@@ -333,7 +343,7 @@ def _func1(f, v):
     return abs(v)
 
 
-@njit(cache=True)
+@hot
 def eval_custom(code, consts, stack, lam, length, target):
     """The compiled LinkConstituentLaw: a postfix program over a double stack (muParser is double)."""
     sp = 0
@@ -398,26 +408,31 @@ def eval_custom(code, consts, stack, lam, length, target):
     return stack[sp - 1]
 
 
-@njit(cache=True)
-def law(P, lam, length, target):
-    """CompuCell3D's constituent law of float32 (λ, L, L0): elastic λ(L−L0)² in float32, or the custom one."""
-    if P[0][C_LAW] != 0:
-        return eval_custom(P[13], P[14], P[15], lam, length, target)
+@hot
+def _elastic(lam, length, target):
+    """CompuCell3D's elasticLinkConstituentLaw: λ(L−L0)² with float32 operands and arithmetic."""
     d = length - target
     return np.float64(lam * d * d)
 
 
-@njit(cache=True)
-def _diff(P, lam, l0, lb, dl, V):
-    if V > 1:
-        return law(P, lam, lb + dl, l0) - law(P, lam, lb, l0)
-    return -law(P, lam, lb, l0)
+@hot
+def law(P, lam, length, target):
+    """The constituent law of float32 (λ, L, L0): elastic, or the custom LinkConstituentLaw (double)."""
+    if P[0][C_LAW] != 0:
+        return eval_custom(P[13], P[14], P[15], lam, length, target)
+    return _elastic(lam, length, target)
 
 
 # ============================================================================ ΔE
-@njit(cache=True)
+@_inline
 def _try_junction(P, S, x, y, z, new, kind):
-    """The partner a copy of ``new`` onto (x, y, z) would link to (kind 0 regular, 1 internal), or -1."""
+    """The partner a copy of ``new`` onto (x, y, z) would link to (kind 0 regular, 1 internal), or -1.
+
+    CompuCell3D scans the neighbour positions in a random order (unshuffled in test modes)
+    and takes the first qualifying one.  Unshuffled: the first in index order.  Shuffled:
+    the first qualifying position of a uniformly random permutation is a uniformly random
+    qualifying position, so one draw (and only when two different cells qualify) gives the
+    same distribution as the full shuffle."""
     field = S[0]
     dims = S[1]
     per = S[2]
@@ -429,26 +444,20 @@ def _try_junction(P, S, x, y, z, new, kind):
     tabi = P[8]
     typ = P[9]
     off = P[10]
-    perm = P[11]
+    cand = P[11]
     tn = ci[new, TYPE]
     if typ[kind, tn, Y_LISTED] == 0:
         return -1
     total = typ[kind, tn, Y_TOTAL]
     if cnt[new, kind] >= total:
         return -1
-    nk = off.shape[0]
-    for i in range(nk):
-        perm[i] = i
-    if cfg[C_SHUFFLE] != 0:
-        rng = P[12]
-        for i in range(nk - 1, 0, -1):
-            j = fast_integer(rng, 0, i)
-            t = perm[i]
-            perm[i] = perm[j]
-            perm[j] = t
+    shuffle = cfg[C_SHUFFLE] != 0
     cl = ci[new, CLUSTER]
-    for i in range(nk):
-        k = perm[i]
+    nq = 0
+    distinct = False
+    last = -1
+    last_ok = False
+    for k in range(off.shape[0]):
         q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
                            per[0], per[1], per[2])
         if q < 0:
@@ -456,50 +465,60 @@ def _try_junction(P, S, x, y, z, new, kind):
         c = field[q]
         if c == 0 or c == new:
             continue
-        same = ci[c, CLUSTER] == cl
-        if kind == K_REG and same:
-            continue
-        if kind == K_INT and not same:
-            continue
-        tc = ci[c, TYPE]
-        if tabi[kind, tn, tc, T_LISTED] == 0:
-            continue
-        if kind == K_INT and total == 0:
-            continue
-        n = tabi[kind, tn, tc, T_N]
-        if _count_to_type(li, head, ci, kind, c, tn) >= n:
-            continue
-        if _count_to_type(li, head, ci, kind, new, tc) >= n:
-            continue
-        if link_find(P, kind, new, c) < 0:
-            return c
-    return -1
+        if c != last:
+            last = c
+            last_ok = False
+            same = ci[c, CLUSTER] == cl
+            if (kind == K_REG and not same) or (kind == K_INT and same):
+                tc = ci[c, TYPE]
+                if tabi[kind, tn, tc, T_LISTED] != 0:
+                    n = tabi[kind, tn, tc, T_N]
+                    if (_count_to_type(li, head, ci, kind, c, tn) < n
+                            and _count_to_type(li, head, ci, kind, new, tc) < n
+                            and _find(li, head, cnt, kind, new, c) < 0):
+                        last_ok = True
+        if last_ok:
+            if not shuffle:
+                return c
+            if nq > 0 and cand[0] != c:
+                distinct = True
+            cand[nq] = c
+            nq += 1
+    if nq == 0:
+        return -1
+    if not distinct:
+        return cand[0]
+    return cand[fast_integer(P[12], 0, nq - 1)]
 
 
-@njit(cache=True)
-def _energy_params(P, ci, l, c, partner, kind):
-    """(λ, L0) float32 the energy uses for link l seen from cell c."""
-    lf = P[3]
-    if P[0][C_LOCAL] != 0 or kind == K_ANC:
-        return lf[l, F_LAM], lf[l, F_L0]
-    tabf = P[7]
-    tp = ci[partner, TYPE]
-    tc = ci[c, TYPE]
-    return tabf[kind, tp, tc, T_LAM], tabf[kind, tp, tc, T_L0]
-
-
-@njit(cache=True)
+@_inline
 def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
-    """Σ over X's regular, internal and anchor links (partner ``skip`` left out) of the
-    float32 length change energy.  (bx..) / (ax..) X's COM before / after (float32);
-    other_b / other_a the float32 COMs of cell ``other`` (= the other cell of the copy)."""
+    """Σ over X's regular, internal and anchor links (partner ``skip`` left out) of
+    law(d_after) − law(d_before), or −law(d_before) when V <= 1 (CompuCell3D's diffEnergy).
+    (bx..) / (ax..): X's COM before / after (float32); other_b / other_a: the float32 COMs
+    of the other cell of the copy (its id in [3]).  λ, L0: the link's own values with
+    <Local/> and for anchors, else the table at [type(partner)][type(X)]."""
     dims = S[1]
     per = S[2]
     ci = S[3]
     cf = S[4]
+    cfg = P[0]
     li = P[2]
     lf = P[3]
     head = P[5]
+    tabf = P[7]
+    code = P[13]
+    consts = P[14]
+    stack = P[15]
+    local = cfg[C_LOCAL] != 0
+    custom = cfg[C_LAW] != 0
+    tx = ci[X, TYPE]
+    bx64 = np.float64(bx)
+    by64 = np.float64(by)
+    bz64 = np.float64(bz)
+    ax64 = np.float64(ax)
+    ay64 = np.float64(ay)
+    az64 = np.float64(az)
     e = 0.0
     for kind in range(3):
         l = head[X, kind]
@@ -509,7 +528,7 @@ def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
                 py = np.float64(lf[l, F_AY])
                 pz = np.float64(lf[l, F_AZ])
                 qx, qy, qz = px, py, pz
-                partner = -1
+                partner = np.int64(-1)
             else:
                 partner = _other(li, l, X)
                 if partner == skip:
@@ -528,16 +547,32 @@ def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
                     py = cf[partner, YCM] / vp
                     pz = cf[partner, ZCM] / vp
                     qx, qy, qz = px, py, pz
-            lb = np.float32(dist_inv(np.float64(bx), np.float64(by), np.float64(bz), px, py, pz, dims, per))
-            dl = np.float32(dist_inv(np.float64(ax), np.float64(ay), np.float64(az), qx, qy, qz, dims, per)
-                            - np.float64(lb))
-            lam, l0 = _energy_params(P, ci, l, X, partner, kind)
-            e += _diff(P, lam, l0, lb, dl, V)
+            lb = np.float32(dist_inv(bx64, by64, bz64, px, py, pz, dims, per))
+            dl = np.float32(dist_inv(ax64, ay64, az64, qx, qy, qz, dims, per) - np.float64(lb))
+            if local or kind == K_ANC:
+                lam = lf[l, F_LAM]
+                l0 = lf[l, F_L0]
+            else:
+                tp = ci[partner, TYPE]
+                lam = tabf[kind, tp, tx, T_LAM]
+                l0 = tabf[kind, tp, tx, T_L0]
+            if custom:
+                eb = eval_custom(code, consts, stack, lam, lb, l0)
+                if V > 1:
+                    e += eval_custom(code, consts, stack, lam, lb + dl, l0) - eb
+                else:
+                    e -= eb
+            else:
+                eb = _elastic(lam, lb, l0)
+                if V > 1:
+                    e += _elastic(lam, lb + dl, l0) - eb
+                else:
+                    e -= eb
             l = _next(li, l, X)
     return e
 
 
-@njit(cache=True)
+@hot
 def delta(idx, x, y, z, new, old, S, P):
     if new == old:
         return 0.0
@@ -553,10 +588,14 @@ def delta(idx, x, y, z, new, old, S, P):
                 st[S_JNEW] = new
                 st[S_JPART] = p
                 return np.float64(P[7][kind, ci[new, TYPE], ci[p, TYPE], T_EA])
+    head = P[5]
+    has_o = old != 0 and (head[old, 0] >= 0 or head[old, 1] >= 0 or head[old, 2] >= 0)
+    has_n = new != 0 and (head[new, 0] >= 0 or head[new, 1] >= 0 or head[new, 2] >= 0)
+    if not has_o and not has_n:
+        return 0.0
     dims = S[1]
     ci = S[3]
     cf = S[4]
-    head = P[5]
     # COMs before / after (float32), CompuCell3D's arithmetic
     ob = (np.float32(0.0), np.float32(0.0), np.float32(0.0), np.int64(-1))
     oa = ob
@@ -586,15 +625,15 @@ def delta(idx, x, y, z, new, old, S, P):
               np.float32(_precalc(cf[new, YCM], Vn, np.float64(y), 1, dims[1]) / vp),
               np.float32(_precalc(cf[new, ZCM], Vn, np.float64(z), 1, dims[2]) / vp), np.int64(new))
     e = 0.0
-    if old != 0 and (head[old, 0] >= 0 or head[old, 1] >= 0 or head[old, 2] >= 0):
+    if has_o:
         e += _links_delta(P, S, old, np.int64(-2), Vo, ob[0], ob[1], ob[2], oa[0], oa[1], oa[2], nb, na)
-    if new != 0 and (head[new, 0] >= 0 or head[new, 1] >= 0 or head[new, 2] >= 0):
+    if has_n:
         e += _links_delta(P, S, new, np.int64(old), Vn, nb[0], nb[1], nb[2], na[0], na[1], na[2], ob, oa)
     return e
 
 
 # ============================================================================ after a copy
-@njit(cache=True)
+@_inline
 def _break_one(P, S, X):
     """Delete X's first anchor beyond int(maxDistance), else its first such regular link;
     independently its first such internal link (post-copy COMs in double)."""
@@ -636,7 +675,7 @@ def _break_one(P, S, X):
             l = _next(li, l, X)
 
 
-@njit(cache=True)
+@hot
 def _imax(v):
     """C++ int(float): truncation toward zero (clamped to the int range)."""
     if v >= 2147483647.0:
@@ -646,7 +685,7 @@ def _imax(v):
     return np.int64(v)
 
 
-@njit(cache=True)
+@hot
 def after(idx, x, y, z, new, old, S, P):
     st = P[1]
     ci = S[3]

@@ -26,7 +26,7 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
-from cpm.cells import ALIVE, TYPE
+from cpm.cells import TYPE
 from cpm.energy import focal_point_plasticity as F
 
 KIND_NAMES = {F.K_REG: "REGULAR", F.K_INT: "INTERNAL", F.K_ANC: "ANCHOR"}
