@@ -11,6 +11,7 @@ COMMANDS = {
     "run": "Run a CC3DML model (.xml) or CompuCell3D project (.cc3d)",
     "validate": "Check a model without running it",
     "exec": "Run a Python script (e.g. a CC3DCaller batch driver) with CompuCell3D's modules available",
+    "measure": "Measure a protocell morphology: K runs of T actuation cycles, the paper's D, sigma and F",
 }
 
 

@@ -1,0 +1,146 @@
+"""``cpm measure GENOME_OR_NAME``: K runs of T actuation cycles of one protocell morphology and
+the paper's metrics (D, σ, F).
+
+    cpm measure hand-crafted-right --runs 10 --cycles 50 --out out/right
+    cpm measure 4000050000000000000000000 --json
+
+GENOME_OR_NAME: a genome (25 symbols row by row from the top: codes 0/3/4/5 or letters
+N/P/E/L) or a name from models/protocell/genomes.yaml (``cpm measure --list``).
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+
+
+def add_arguments(p):
+    p.add_argument("genome", nargs="?", help="genome string or named genome (see --list)")
+    p.add_argument("--runs", "-K", type=int, default=4, help="independent runs K (default 4)")
+    p.add_argument("--cycles", "-T", type=int, default=10, help="actuation cycles T per run (default 10)")
+    p.add_argument("--layout", choices=["cartesian", "hex"], default="cartesian", help="cell layout (default cartesian)")
+    p.add_argument("--scale", type=int, choices=[1, 2, 3], default=1,
+                   help="expand each gene into a scale×scale block of cells (default 1)")
+    p.add_argument("--zone", type=int, default=None,
+                   help="side (px) of each replicate's walled zone (default 400, the authors' value)")
+    p.add_argument("--zones-per-lattice", type=int, default=1,
+                   help="replicates sharing one lattice (1, 4, 9...; default 1, the fastest)")
+    p.add_argument("--cc3d-version", default=None,
+                   help="CompuCell3D semantics (default: the project's 4.2.4; 4.8: no MCS-0 sweep, Connectivity 64)")
+    p.add_argument("--seed", type=int, default=0, help="master seed (run l uses derive_seed(seed, l); default 0)")
+    p.add_argument("--jobs", "-j", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--sampler", choices=["boundary", "exact"], default="boundary",
+                   help="Metropolis sampler (default boundary: cost follows cell boundaries)")
+    p.add_argument("--per-cell-steppables", action="store_true",
+                   help="run the steppables' CompuCell3D per-cell loops instead of the vectorised path")
+    p.add_argument("--count-violations", action="store_true",
+                   help="count accepted Connectivity-violating copies (exact sampler; slow, use a small --zone)")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.add_argument("--out", help="write data (measure.json, vectors.csv, tracks.csv) and the two figures here")
+    p.add_argument("--list", action="store_true", help="list the named genomes and exit")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress on stderr")
+
+
+def _progress(quiet):
+    if quiet:
+        return None
+    t0 = time.perf_counter()
+
+    def show(done, total):
+        el = time.perf_counter() - t0
+        sys.stderr.write(f"\r  runs {done}/{total}  {el:6.1f} s")
+        if done >= total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+    return show
+
+
+def list_named(stream=sys.stdout) -> int:
+    from cpm.evolution.genome import named_genomes
+    for name, e in named_genomes().items():
+        print(f"{name:20s} {e['genome']}  {e.get('description', '')}", file=stream)
+    return 0
+
+
+def write_outputs(ev, out: str, genome, title: str) -> list:
+    import numpy as np
+    from cpm.evolution import figures
+    os.makedirs(out, exist_ok=True)
+    d = ev.to_dict(full=True)
+    with open(os.path.join(out, "measure.json"), "w") as f:
+        json.dump(d, f, indent=1)
+    with open(os.path.join(out, "vectors.csv"), "w") as f:
+        f.write("run,dx_um,dy_um,distance_um,angle_deg,initial_x,initial_y,final_x,final_y\n")
+        ini = np.concatenate([r.initial for r in ev.run_results])[:ev.runs] if ev.run_results else []
+        fin = np.concatenate([r.final for r in ev.run_results])[:ev.runs] if ev.run_results else []
+        for j, v in enumerate(ev.vectors):
+            a = float(np.degrees(np.arctan2(v[1], v[0])))
+            extra = f",{ini[j][0]:.4f},{ini[j][1]:.4f},{fin[j][0]:.4f},{fin[j][1]:.4f}" if len(ini) else ",,,,"
+            f.write(f"{j},{v[0]:.6f},{v[1]:.6f},{float(np.hypot(*v)):.6f},{a:.4f}{extra}\n")
+    with open(os.path.join(out, "tracks.csv"), "w") as f:
+        f.write("run,mcs,x,y\n")
+        for j, tr in enumerate(ev.tracks):
+            for m, p in zip(ev.track_mcs, tr):
+                f.write(f"{j},{m},{p[0]:.4f},{p[1]:.4f}\n")
+    ini = np.concatenate([r.initial for r in ev.run_results])[:ev.runs] if ev.run_results else None
+    f4 = figures.vectors_figure(os.path.join(out, "fig4_vectors.png"), ev.vectors, ev.tracks, ini, genome,
+                                title=title, cycles=ev.cycles, layout=ev.layout)
+    f11 = figures.sector_figure(os.path.join(out, "fig11_sector.png"),
+                                [{"vectors": ev.vectors, "label": title.split(":")[0], "genome": genome}],
+                                title=f"K = {ev.runs}, T = {ev.cycles}, CompuCell3D {ev.cc3d_version} semantics")
+    return [os.path.join(out, "measure.json"), os.path.join(out, "vectors.csv"), os.path.join(out, "tracks.csv"),
+            f4, f11]
+
+
+def main(args) -> int:
+    from cpm.evolution.genome import DEFAULT_ZONE, GenomeError, resolve_genome
+    from cpm.evolution.replicates import evaluate
+    if args.list:
+        return list_named()
+    if not args.genome:
+        print("error: give a genome (e.g. 4000050000000000000000000) or a name (cpm measure --list)", file=sys.stderr)
+        return 2
+    try:
+        genome, name = resolve_genome(args.genome)
+        ev = evaluate(genome, runs=args.runs, cycles=args.cycles, layout=args.layout, scale=args.scale,
+                      zone=args.zone or DEFAULT_ZONE, zones_per_lattice=args.zones_per_lattice,
+                      cc3d_version=args.cc3d_version, seed=args.seed, jobs=args.jobs, sampler=args.sampler,
+                      vectorised=not args.per_cell_steppables, count_violations=args.count_violations,
+                      progress=None if args.json else _progress(args.quiet))
+    except GenomeError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    label = name or str(genome)
+    title = (f"{label}: {genome.rows()}  ({args.layout}, scale {args.scale}, K = {ev.runs}, T = {ev.cycles}, "
+             f"CC3D {ev.cc3d_version})")
+    files = write_outputs(ev, args.out, genome, title) if args.out else []
+    m = ev.metrics
+    if args.json:
+        d = {"D_um": m.D_um, "sigma_deg": m.sigma_deg, "sigma_circular_deg": m.sigma_circular_deg, "F": m.F,
+             "mean_direction_deg": m.mean_direction_deg, "vectors": ev.vectors.tolist(), "seconds": ev.seconds,
+             "runs": ev.runs, "cycles": ev.cycles, "genome": str(genome), "name": name,
+             "sigma_branch_deg": m.sigma_branch_deg, "cc3d_version": ev.cc3d_version, "seed": ev.seed,
+             "layout": ev.layout, "scale": ev.scale, "zone": ev.zone, "zones_per_lattice": ev.zones_per_lattice,
+             "timing": ev.timing()}
+        v = [r.violations for r in ev.run_results if r.violations]
+        if v:
+            d["violations"] = {k: sum(x[k] for x in v) for k in v[0]}
+        print(json.dumps(d))
+        return 0
+    t = ev.timing()
+    print(f"{label}  {genome.rows()}  ({ev.layout}, scale {ev.scale}, zone {ev.zone} px, "
+          f"CompuCell3D {ev.cc3d_version} semantics, seed {ev.seed})")
+    print(f"K = {ev.runs} runs of T = {ev.cycles} cycles")
+    print(f"D = {m.D_um:.2f} µm   σ = {m.sigma_deg:.2f}° (circular {m.sigma_circular_deg:.2f}°)   "
+          f"F = {m.F:.4f} µm/cycle   mean direction {m.mean_direction_deg:.1f}°")
+    print(f"time {ev.seconds:.2f} s  (kernel {t['sweeps']:.2f} s, steppables {t['steppables']:.2f} s summed over runs; "
+          f"Python share of the MCS loops {100 * t['python_share_of_loop']:.1f} %)")
+    v = [r.violations for r in ev.run_results if r.violations]
+    if v:
+        tot = {k: sum(x[k] for x in v) for k in v[0]}
+        print(f"connectivity-violating copies accepted: {tot['accepted_violating']} of {tot['accepted']} accepted "
+              f"({tot['evaluated_violating']} violating attempts evaluated)")
+    for f in files:
+        print(f"wrote {f}")
+    return 0
