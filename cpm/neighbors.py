@@ -426,3 +426,22 @@ def unravel(idx, nx, ny):
     y = r % ny
     z = r // ny
     return x, y, z
+
+
+# -------------------------------------------------------------------------------------------
+# Fast path for neighbour loops: flat offsets, valid for sites at least ``margin`` away from
+# every lattice edge along each axis (there no wrap and no NoFlux test is needed).
+def flat_table(off: np.ndarray, dims) -> tuple[np.ndarray, np.ndarray]:
+    """(flat offsets int64[k], margin int64[3]) for an offset table on a lattice of ``dims``."""
+    nx, ny, _ = (int(d) for d in dims)
+    off = np.asarray(off, dtype=np.int64).reshape(-1, 3)
+    flat = (off[:, 0] + nx * (off[:, 1] + ny * off[:, 2])).astype(np.int64)
+    margin = np.abs(off).max(axis=0).astype(np.int64) if len(off) else np.zeros(3, dtype=np.int64)
+    return np.ascontiguousarray(flat), np.ascontiguousarray(margin)
+
+
+@hot
+def interior(x, y, z, margin, dims):
+    """True when every neighbour of (x, y, z) in a table with this margin is x + offset, unwrapped."""
+    return (margin[0] <= x < dims[0] - margin[0] and margin[1] <= y < dims[1] - margin[1]
+            and margin[2] <= z < dims[2] - margin[2])

@@ -21,7 +21,7 @@ from cpm.cells import (ALIVE, CLUSTER, FLUCT, SURFACE, TYPE, VOLUME, XCM, YCM, Z
 from cpm.energy import make_term
 from cpm.kernels.compose import TermKernel, load_kernels
 from cpm.lattice import Lattice
-from cpm.neighbors import offsets as neighbor_offsets
+from cpm.neighbors import flat_table, offsets as neighbor_offsets
 from cpm.versions import Semantics
 
 SAMPLERS = ("exact", "boundary")
@@ -63,6 +63,8 @@ class Simulation:
         if sp is not None and sp.params.neighbor_order is not None and st is None:
             surf_order = sp.params.neighbor_order
         self.surface_offsets = neighbor_offsets(surf_order, self.lattice.dims).astype(np.int64)
+        self._flat = flat_table(self.copy_offsets, self.lattice.dims) + flat_table(self.surface_offsets,
+                                                                                   self.lattice.dims)
 
         # ---- random stream
         self.seed = self._choose_seed(seed)
@@ -143,7 +145,7 @@ class Simulation:
         ci, cf, cp = self.cells.arrays()
         b = self._bnd
         return (lat.field, lat.dims_arr, lat.periodic_arr, ci, cf, cp, self.copy_offsets, self.frozen,
-                b[0], b[1], b[2], b[3], self.surface_offsets)
+                b[0], b[1], b[2], b[3], self.surface_offsets) + self._flat
 
     @property
     def A(self):

@@ -9,17 +9,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from cpm.kernels.jit import hot
+from cpm.kernels.jit import hot, term
 
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.base import neighbor_pairs
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
+from cpm.neighbors import flat_table, interior, neighbor_index, offsets as neighbor_offsets
 
 NAME = "Contact"
 
 
-@hot
+@term
 def delta(idx, x, y, z, new, old, S, P):
     field = S[0]
     dims = S[1]
@@ -28,16 +28,21 @@ def delta(idx, x, y, z, new, old, S, P):
     J = P[0]
     off = P[1]
     w = P[2]
+    flat = P[3]
+    inner = interior(x, y, z, P[4], dims)
     tn = ci[new, TYPE]
     to = ci[old, TYPE]
     cn = ci[new, CLUSTER]
     co = ci[old, CLUSTER]
     e = 0.0
     for k in range(off.shape[0]):
-        q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                           per[0], per[1], per[2])
-        if q < 0:
-            continue
+        if inner:
+            q = idx + flat[k]
+        else:
+            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
+                               per[0], per[1], per[2])
+            if q < 0:
+                continue
         s = field[q]
         ts = ci[s, TYPE]
         cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
@@ -66,11 +71,11 @@ class ContactTerm:
         w = np.ones(len(off))
         if p.weight_by_distance:
             w = 1.0 / np.sqrt((off.astype(np.float64) ** 2).sum(axis=1))
-        self.P = (J, off, w)
+        self.P = (J, off, w) + flat_table(off, sim.lattice.dims)
         return TermKernel(self.column, __name__, "delta", self.P, total=self.total, owner=self)
 
     def total(self, sim) -> float:
-        J, off, w = self.P
+        J, off, w = self.P[:3]
         lat = sim.lattice
         a, b, k = neighbor_pairs(lat.field, lat.dims, lat.periodic_arr, off)
         ci = sim.cells.ci

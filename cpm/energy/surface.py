@@ -11,11 +11,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from cpm.kernels.jit import hot
+from cpm.kernels.jit import hot, term
 
 from cpm.cells import LAMBDA_SURFACE, SURFACE, TARGET_SURFACE, TYPE
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import neighbor_index
+from cpm.neighbors import interior, neighbor_index
 from cpm.energy.base import surfaces_from_lattice
 
 NAME = "Surface"
@@ -27,13 +27,19 @@ def _dsurf(x, y, z, new, old, S):
     dims = S[1]
     per = S[2]
     so = S[12]
+    sf = S[15]
+    inner = interior(x, y, z, S[16], dims)
     dsn = 0
     dso = 0
+    idx = x + dims[0] * (y + dims[1] * z)
     for k in range(so.shape[0]):
-        q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], dims[0], dims[1], dims[2],
-                           per[0], per[1], per[2])
-        if q < 0:
-            continue
+        if inner:
+            q = idx + sf[k]
+        else:
+            q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], dims[0], dims[1], dims[2],
+                               per[0], per[1], per[2])
+            if q < 0:
+                continue
         s = field[q]
         dsn += 1 if s != new else -1
         dso += 1 if s == old else -1
@@ -46,7 +52,7 @@ def _side(lam, S0, dS, target, scale):
     return lam * (d * d + 2.0 * d * (scale * S0 - abs(target)))
 
 
-@hot
+@term
 def delta_global(idx, x, y, z, new, old, S, P):
     ci = S[3]
     g = P[0]
@@ -59,7 +65,7 @@ def delta_global(idx, x, y, z, new, old, S, P):
     return e
 
 
-@hot
+@term
 def delta_by_type(idx, x, y, z, new, old, S, P):
     ci = S[3]
     g = P[0]
@@ -76,7 +82,7 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
     return e
 
 
-@hot
+@term
 def delta_by_cell(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cp = S[5]

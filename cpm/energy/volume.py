@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from cpm.kernels.jit import hot
+from cpm.kernels.jit import hot, term
 
 from cpm.cells import LAMBDA_VOLUME, TARGET_VOLUME, TYPE, VOLUME
 from cpm.kernels.compose import TermKernel
@@ -18,7 +18,7 @@ from cpm.kernels.compose import TermKernel
 NAME = "Volume"
 
 
-@hot
+@term
 def delta_global(idx, x, y, z, new, old, S, P):
     ci = S[3]
     tv = P[0][0]
@@ -31,7 +31,7 @@ def delta_global(idx, x, y, z, new, old, S, P):
     return e
 
 
-@hot
+@term
 def delta_by_type(idx, x, y, z, new, old, S, P):
     ci = S[3]
     tv = P[0]
@@ -46,7 +46,7 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
     return e
 
 
-@hot
+@term
 def delta_by_cell(idx, x, y, z, new, old, S, P):
     # float32 arithmetic, as CompuCell3D's per-cell branch (float targetVolume, lambdaVolume)
     ci = S[3]

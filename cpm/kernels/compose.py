@@ -102,7 +102,7 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
         "import numba",
         "from math import exp, inf, sqrt",
         "from cpm.cells import *",
-        "from cpm.neighbors import neighbor_index",
+        "from cpm.neighbors import neighbor_index, interior",
         "from cpm.trackers.center_of_mass import com_gain, com_lose",
         "from cpm.trackers.inertia import inertia_change",
         "from cpm.kernels.jit import unmanaged",
@@ -162,12 +162,17 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
          "    nz = dims[2]"]
     if "surface" in trackers:
         b += ["    so = S[12]",
+              "    sf = S[15]",
+              "    inner = interior(x, y, z, S[16], dims)",
               "    dsn = 0",
               "    dso = 0",
               "    for k in range(so.shape[0]):",
-              "        q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], nx, ny, nz, per[0], per[1], per[2])",
-              "        if q < 0:",
-              "            continue",
+              "        if inner:",
+              "            q = idx + sf[k]",
+              "        else:",
+              "            q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], nx, ny, nz, per[0], per[1], per[2])",
+              "            if q < 0:",
+              "                continue",
               "        s = field[q]",
               "        dsn += 1 if s != new else -1",
               "        dso += 1 if s == old else -1"]
@@ -270,7 +275,7 @@ def _detach_source(terms) -> list[str]:
     tp = tuple(t.params for t in terms)
     return [
         "def _detach_S(S):",
-        "    return (" + ", ".join(f"unmanaged(S[{i}])" for i in range(13)) + ")",
+        "    return (" + ", ".join(f"unmanaged(S[{i}])" for i in range(17)) + ")",
         "",
         "def _detach_TP(TP):",
         f"    return {_detach_expr(tp, 'TP')}",
@@ -288,6 +293,7 @@ def check_params_layout(terms) -> None:
 
 def _fingerprint(terms: list[TermKernel]) -> str:
     h = hashlib.sha256()
+    h.update(os.environ.get("CPM_INLINE", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
             "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose"}
     deps |= {t.module for t in terms}

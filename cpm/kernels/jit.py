@@ -1,8 +1,11 @@
 """JIT options in one place, and unmanaged array views for the hot loop.
 
-``hot``: functions called from inside the Metropolis loop (term deltas and hooks,
-tracker updates, neighbour lookups, random draws): ordinary jitted functions with the
-fast error model (measured: numba-IR inlining of these gave no gain).
+``hot``: small leaf functions called from inside the Metropolis loop (neighbour lookups,
+random draws, tracker updates).  CPM_INLINE=1 inlines them at numba-IR level: measured
++10-30 % MCS/s on the peer scene but many-fold compile times for large terms (FPP), so
+off by default.
+``term``: a term's delta and hooks: ordinary jitted functions (IR-inlining them into
+every call site multiplied compile times: FPP took minutes).
 ``kernel``: entry points called from Python.
 
 ``unmanaged(a)``: a view of array ``a`` without a numba reference-counted meminfo.
@@ -19,7 +22,11 @@ import numba
 
 OPTIONS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
-hot = njit(**OPTIONS)
+import os as _os
+hot = njit(inline="always", **OPTIONS) if _os.environ.get("CPM_INLINE") == "1" else njit(**OPTIONS)
+# term-level functions (a term's delta, hooks): ordinary calls; IR-inlining them into every
+# call site of the generated kernel multiplied compile times (FPP: minutes)
+term = njit(**OPTIONS)
 kernel = njit(**OPTIONS)
 
 

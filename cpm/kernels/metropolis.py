@@ -23,6 +23,8 @@ Engine state tuple S (fixed layout):
     8 rev_k int64[k] (index of the opposite offset)
     9 pair_pos int[N·k]  10 pair_list int[N·k]  11 pair_count int64[1]   (boundary sampler)
     12 surf_off int64[m,3]
+    13 copy_flat int64[k]  14 copy_margin int64[3]  15 surf_flat int64[m]  16 surf_margin int64[3]
+       (flat offsets, valid where ``interior(x, y, z, margin, dims)``; cpm.neighbors.flat_table)
 Public entry points (``sweep_exact``, ``sweep_boundary``, ``set_pixels``,
 ``rebuild_boundary``, ``evaluate``, ``constraint_value``) are generated wrappers around the
 ``_``-prefixed functions below that first replace every array by an unmanaged view
@@ -34,7 +36,7 @@ temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
 # delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric,
-# neighbor_index, exp, inf, TYPE, FLUCT
+# neighbor_index, interior, exp, inf, TYPE, FLUCT
 
 
 def cell_temperature(c, ci, cf, temp_by_type, t_global):
@@ -90,14 +92,14 @@ def acceptance(dE, T, A):
 def copy_target(x, y, z, k, S):
     """(flat index, x, y, z) of the k-th copy neighbour of (x, y, z); index -1 outside a NoFlux axis."""
     dims = S[1]
-    per = S[2]
     off = S[6]
-    nx = dims[0]
-    ny = dims[1]
-    nz = dims[2]
     tx = x + off[k, 0]
     ty = y + off[k, 1]
     tz = z + off[k, 2]
+    nx = dims[0]
+    ny = dims[1]
+    per = S[2]
+    nz = dims[2]
     if tx < 0 or tx >= nx:
         if per[0] == 0:
             return -1, tx, ty, tz
@@ -310,11 +312,16 @@ def boundary_update(idx, x, y, z, S):
     per = S[2]
     rev = S[8]
     nk = off.shape[0]
+    flat = S[13]
+    inner = interior(x, y, z, S[14], dims)
     for k in range(nk):
-        q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                           per[0], per[1], per[2])
-        if q < 0:
-            continue
+        if inner:
+            q = idx + flat[k]
+        else:
+            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
+                               per[0], per[1], per[2])
+            if q < 0:
+                continue
         pair_membership(idx * nk + k, pair_active(idx, q, S), S)
         pair_membership(q * nk + rev[k], pair_active(q, idx, S), S)
 
