@@ -1,5 +1,6 @@
 """The standard peer scene, both samplers: MCS/s and attempts/s of the MCS loop
 (compilation reported separately), and how cost grows with L at a fixed number of cells.
+Rates are per CPU second of the (single-threaded) MCS loop; wall-clock rates are in the JSON.
 
     python benchmarks/peer_scene.py [--quick] [--json out/bench/peer_scene.json]
 
@@ -45,14 +46,16 @@ def run(L, mcs, sampler, seed=1, fixed_cells=None, warm=None):
     for _ in range(warm):
         sim.sweep()
     acc0 = sim.stats.accepted
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     for _ in range(mcs - warm):
         sim.sweep()
-    dt = time.perf_counter() - t
+    dt, cpu = time.perf_counter() - t, time.process_time() - c
     n = mcs - warm
     vols = sim.cells.ci[sim.cells.alive_ids(), VOLUME]
-    return {"L": L, "sampler": sampler, "cells": n_cells, "mcs": n, "seconds": dt, "mcs_per_s": n / dt,
-            "attempts_per_s": n * L * L / dt, "accepted": sim.stats.accepted - acc0,
+    # CPU time of this single-threaded loop: robust when other processes share the machine
+    return {"L": L, "sampler": sampler, "cells": n_cells, "mcs": n, "seconds": dt, "cpu_seconds": cpu,
+            "mcs_per_s": n / cpu, "wall_mcs_per_s": n / dt,
+            "attempts_per_s": n * L * L / cpu, "accepted": sim.stats.accepted - acc0,
             "volume_mean": float(vols.mean()), "volume_sd": float(vols.std()), "compile_or_load_s": compile_s}
 
 

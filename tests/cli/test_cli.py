@@ -1,0 +1,57 @@
+"""The cpm command: run writes the run folder with the documented summary keys; bad input
+exits 1 with the report (file:line) and no traceback."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+MODEL = ROOT / "models" / "cellsort" / "cellsort.xml"
+
+
+def cpm(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "cpm.cli", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd)
+
+
+def test_run_writes_summary_cells_and_picture(tmp_path):
+    p = cpm("run", MODEL, "--steps", "20", "--out", tmp_path, "--seed", "5")
+    assert p.returncode == 0, p.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    for key in ("mcs", "attempts", "accepted", "seconds", "compile_seconds", "attempts_per_second", "seed",
+                "sampler", "cc3d_version", "cpm_version"):
+        assert key in s, key
+    assert s["mcs"] == 20 and s["seed"] == 5 and s["sampler"] == "boundary"
+    assert s["attempts"] == 19 * 100 * 100          # 4.8 semantics: no sweep at MCS 0
+    rows = (tmp_path / "cells.csv").read_text().splitlines()
+    assert rows[0] == "id,type,volume,surface,xCOM,yCOM,zCOM" and len(rows) > 100
+    assert (tmp_path / "field.png").stat().st_size > 1000
+    assert "MCS 20" in p.stdout
+
+
+def test_same_seed_same_run(tmp_path):
+    a = cpm("run", MODEL, "--steps", "15", "--out", tmp_path / "a", "--quiet")
+    b = cpm("run", MODEL, "--steps", "15", "--out", tmp_path / "b", "--quiet")
+    assert a.returncode == b.returncode == 0
+    assert (tmp_path / "a" / "cells.csv").read_text() == (tmp_path / "b" / "cells.csv").read_text()
+
+
+def test_bad_model_exits_1_with_located_report_and_no_traceback(tmp_path):
+    bad = tmp_path / "bad.xml"
+    bad.write_text(MODEL.read_text().replace('<Dimensions x="100"', '<Dimensions x="-100"')
+                   .replace('Type1="NonCondensing" Type2="Medium"', 'Type1="NonCondensin" Type2="Medium"'))
+    for cmd in ("run", "validate"):
+        p = cpm(cmd, bad, "--out", tmp_path / "o") if cmd == "run" else cpm(cmd, bad)
+        assert p.returncode == 1
+        assert "Traceback" not in p.stderr
+        assert f"{bad}:" in p.stderr
+        assert "NonCondensing" in p.stderr            # close-match suggestion
+        assert "Dimensions" in p.stderr
+
+
+def test_malformed_xml_reports_line(tmp_path):
+    bad = tmp_path / "broken.xml"
+    bad.write_text("<CompuCell3D>\n <Potts>\n  <Steps>10</Step>\n </Potts>\n</CompuCell3D>\n")
+    p = cpm("validate", bad)
+    assert p.returncode == 1 and "Traceback" not in p.stderr
+    assert f"{bad}:3" in p.stderr
