@@ -87,7 +87,7 @@ def write_outputs(ev, out: str, genome, title: str) -> list:
     f4 = figures.vectors_figure(os.path.join(out, "fig4_vectors.png"), ev.vectors, ev.tracks, ini, genome,
                                 title=title, cycles=ev.cycles, layout=ev.layout)
     f11 = figures.sector_figure(os.path.join(out, "fig11_sector.png"),
-                                [{"vectors": ev.vectors, "label": title.split(":")[0], "genome": genome}],
+                                [{"vectors": ev.vectors, "label": label, "genome": genome}],
                                 title=f"K = {ev.runs}, T = {ev.cycles}, CompuCell3D {ev.cc3d_version} semantics")
     return [os.path.join(out, "measure.json"), os.path.join(out, "vectors.csv"), os.path.join(out, "tracks.csv"),
             f4, f11]
@@ -112,8 +112,8 @@ def main(args) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     label = name or str(genome)
-    title = (f"{label}: {genome.rows()}  ({args.layout}, scale {args.scale}, K = {ev.runs}, T = {ev.cycles}, "
-             f"CC3D {ev.cc3d_version})")
+    title = (f"{label}: {genome.rows()}\n{args.layout}, scale {args.scale}, K = {ev.runs} runs, T = {ev.cycles} cycles, "
+             f"CompuCell3D {ev.cc3d_version} semantics")
     files = write_outputs(ev, args.out, genome, title) if args.out else []
     m = ev.metrics
     if args.json:

@@ -126,7 +126,7 @@ def vectors_figure(path: str, vectors, tracks=None, initial=None, genome: Option
     ax.grid(True, color="0.92", lw=0.6)
     ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
     K = len(v)
-    ax.set_title(title or f"{K} runs" + (f", T = {cycles}" if cycles else ""), fontsize=10)
+    ax.set_title(title or f"{K} runs" + (f", T = {cycles}" if cycles else ""), fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -161,8 +161,7 @@ def sector_panel(ax, vectors, label: str = "", genome: Optional[Genome] = None, 
     ax.set_rlim(0, rmax or d.max() * 1.1)
     ax.set_theta_zero_location("E")
     ax.tick_params(labelsize=7)
-    txt = (f"{label}\nD = {m.D_um:.1f} µm, σ = {m.sigma_deg:.1f}°" +
-           (f" (circ. {m.sigma_circular_deg:.1f}°)" if abs(m.sigma_circular_deg - m.sigma_deg) > 0.5 else ""))
+    txt = f"{label}\nD = {m.D_um:.1f} µm, σ = {m.sigma_branch_deg:.1f}° (circ. {m.sigma_circular_deg:.1f}°)"
     if paper and paper.get("D_um") is not None:
         txt += f"\npaper: D = {paper['D_um']} µm, σ = {paper.get('sigma_deg')}°"
     ax.set_title(txt, fontsize=8.5, pad=12)
@@ -174,7 +173,8 @@ def sector_figure(path: str, panels: Sequence[dict], title: str = "", shared_rad
     n = max(1, len(panels))
     cols = min(n, 4)
     rows = int(math.ceil(n / cols))
-    fig = plt.figure(figsize=(3.3 * cols, 3.6 * rows + 0.4), dpi=130)
+    w = max(3.3 * cols, 5.6)
+    fig = plt.figure(figsize=(w, 3.6 * rows + (0.9 if cols < 2 else 0.5)), dpi=130)
     rmax = None
     if shared_radius:
         rmax = max((M.distances(p["vectors"]).max(initial=0) for p in panels), default=1.0) * 1.1
@@ -182,12 +182,12 @@ def sector_figure(path: str, panels: Sequence[dict], title: str = "", shared_rad
         ax = fig.add_subplot(rows, cols, k + 1, projection="polar")
         sector_panel(ax, p["vectors"], p.get("label", ""), p.get("genome"), rmax, p.get("paper"))
     from matplotlib.patches import Patch
-    fig.legend(handles=[Patch(color=ORANGE, alpha=0.6, label="min / mean / max distance over the angular range"),
+    fig.legend(handles=[Patch(color=ORANGE, alpha=0.6, label="min / mean / max distance (µm) over the angular range"),
                         Patch(color=PINK, alpha=0.6, label="mean direction ± σ (circular)")],
-               loc="lower center", ncol=2, fontsize=8, frameon=False)
+               loc="lower center", ncol=2 if cols >= 2 else 1, fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+    fig.tight_layout(rect=(0, 0.1 if cols < 2 else 0.05, 1, 0.96))
     fig.savefig(path)
     plt.close(fig)
     return path
@@ -228,7 +228,7 @@ def comparison_figure(path: str, rows: Sequence[dict], title: str = ""):
                 if b is not None and p.get(pkey) is None:
                     ax.plot(b, y, "k>" if s.endswith("least") else "k<", ms=7,
                             label=s if i == 0 else None)
-        ax.set_xlabel(f"{'D' if key == 'D' else 'σ (plain atan2 sd)'} ({unit})")
+        ax.set_xlabel("D (µm)" if key == "D" else "σ (deg; the authors' script: smaller sd of the two branch cuts)")
         ax.grid(True, axis="x", color="0.9")
     axes[0].set_yticks(range(n))
     axes[0].set_yticklabels([r["label"] for r in rows][::-1], fontsize=8)

@@ -390,6 +390,9 @@ class Evaluation:
              **self.metrics.to_dict(), "vectors": self.vectors.tolist(), "seconds": self.seconds}
         d["timing"] = self.timing()
         if full:
+            rr = self.run_results
+            d["initial"] = np.concatenate([r.initial for r in rr])[:self.runs].tolist() if rr else []
+            d["final"] = np.concatenate([r.final for r in rr])[:self.runs].tolist() if rr else []
             d["track_mcs"] = list(self.track_mcs)
             d["tracks"] = self.tracks.tolist()
             d["n_cells"] = [r.n_cells for r in self.run_results]

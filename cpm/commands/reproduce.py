@@ -1,0 +1,597 @@
+"""``cpm reproduce [--quick] [--out DIR]``: the paper's table of locomotion numbers, ours beside
+theirs, under CompuCell3D 4.2.4 semantics (the authors') and 4.8 semantics side by side.
+
+Rows: the two-cell morphology; the four evolved genomes; the hand-crafted genome in its four
+rotations (right, up, left, down); the right-facing one at 5×5, 10×10 and 15×15 cells.
+T = 50 cycles, K = 10 runs (``--quick``: T = 10, K = 4).  Each row's result is cached in
+DIR/rows/ as soon as its runs are done, so an interrupted reproduction resumes where it
+stopped (``--fresh`` recomputes).  DIR/report.md holds the table (our D and σ with 95 %
+bootstrap confidence intervals over runs, the paper's numbers, a verdict per row), the trend
+checks, the connectivity measurement and the figures (DIR/figures/).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import sys
+import time
+import zlib
+from dataclasses import dataclass
+from typing import Optional
+
+VERSIONS = ("4.2.4", "4.8")
+BODY = 50.0                       # µm: a 5×5 morphology's resting side
+
+
+@dataclass(frozen=True)
+class Row:
+    key: str
+    label: str
+    genome_name: str
+    scale: int = 1
+    group: str = ""
+
+
+ROWS = (
+    Row("two-cell", "two-cell (E beside L)", "two-cell", group="two-cell"),
+    Row("evolved-1", "evolved, trial 1 ('first success')", "evolved-1", group="evolved"),
+    Row("evolved-2", "evolved, trial 2 ('second attempt')", "evolved-2", group="evolved"),
+    Row("evolved-3", "evolved, trial 3 ('third attempt')", "evolved-3", group="evolved"),
+    Row("evolved-4", "evolved, 'trial 4'", "evolved-4", group="evolved"),
+    Row("hand-right", "hand-crafted, right (0°)", "hand-crafted-right", group="rotations"),
+    Row("hand-up", "hand-crafted, up (90°)", "hand-crafted-up", group="rotations"),
+    Row("hand-left", "hand-crafted, left (180°)", "hand-crafted-left", group="rotations"),
+    Row("hand-down", "hand-crafted, down (270°)", "hand-crafted-down", group="rotations"),
+    Row("right-5", "right-facing 5×5", "hand-crafted-right", 1, group="scaling"),
+    Row("right-10", "right-facing 10×10", "hand-crafted-right", 2, group="scaling"),
+    Row("right-15", "right-facing 15×15", "hand-crafted-right", 3, group="scaling"),
+)
+
+# published numbers (PROTOCELL-MODEL.md, T = 50, K = 10)
+PAPER = {
+    "two-cell": {"D_um": 6.8, "sigma_deg": 79.0},
+    "evolved-1": {"D_um_range": (21.7, 36.1), "sigma_deg_range": (24.2, 30.1)},
+    "evolved-2": {"D_um_range": (21.7, 36.1), "sigma_deg_range": (24.2, 30.1)},
+    "evolved-3": {"D_um_range": (21.7, 36.1), "sigma_deg_range": (24.2, 30.1)},
+    "evolved-4": {"D_um_range": (21.7, 36.1), "sigma_deg_range": (24.2, 30.1), "note": "not in the paper"},
+    "hand-right": {"D_um_min": 44.0, "sigma_deg_max": 15.7},
+    "hand-up": {"D_um_min": 44.0, "sigma_deg_max": 15.7},
+    "hand-left": {"D_um_min": 44.0, "sigma_deg_max": 15.7},
+    "hand-down": {"D_um_min": 44.0, "sigma_deg_max": 15.7},
+    "right-5": {"D_um": 44.0, "sigma_deg": 14.2},
+    "right-10": {"D_um": 66.1, "sigma_deg": 9.1},
+    "right-15": {"D_um": 54.9, "sigma_deg": 8.3},
+}
+EXPECTED_DIRECTION = {"hand-right": 0.0, "hand-up": 90.0, "hand-left": 180.0, "hand-down": -90.0}
+
+
+def add_arguments(p):
+    p.add_argument("--quick", action="store_true", help="T = 10 cycles, K = 4 runs (default T = 50, K = 10)")
+    p.add_argument("--out", default="out/reproduce", help="output folder (default out/reproduce; --quick: "
+                                                          "out/reproduce-quick)")
+    p.add_argument("--cycles", "-T", type=int, help="override T")
+    p.add_argument("--runs", "-K", type=int, help="override K")
+    p.add_argument("--versions", default=",".join(VERSIONS), help="CompuCell3D semantics to run (default 4.2.4,4.8)")
+    p.add_argument("--rows", help="comma-separated row keys to run (default all: " + ",".join(r.key for r in ROWS) + ")")
+    p.add_argument("--seed", type=int, default=2023, help="master seed (default 2023)")
+    p.add_argument("--jobs", "-j", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--zone", type=int, default=None, help="zone side (default 400)")
+    p.add_argument("--no-violations", action="store_true",
+                   help="skip the exact-sampler count of accepted connectivity-violating copies")
+    p.add_argument("--fresh", action="store_true", help="ignore cached rows in DIR/rows/")
+    p.add_argument("--report-only", action="store_true", help="rewrite report.md and the figures from the cache")
+
+
+# ---------------------------------------------------------------------- computing rows
+def row_seed(master: int, genome: str, scale: int) -> int:
+    from cpm.rng import derive_seed
+    return derive_seed(master, zlib.crc32(f"{genome}:{scale}".encode()))
+
+
+def _cache_path(out, key):
+    return os.path.join(out, "rows", key + ".json")
+
+
+def _row_key(row: Row, version: str, T: int, K: int, seed: int, zone: int) -> str:
+    return f"{row.genome_name}_s{row.scale}_v{version}_T{T}_K{K}_z{zone}_seed{seed}"
+
+
+def summarise_row(ev, cycles: int) -> dict:
+    """Metrics, bootstrap CIs, the trajectory-based variant and diagnostics of one row's Evaluation."""
+    import numpy as np
+    from cpm.evolution import metrics as M
+    d = ev.to_dict(full=True)
+    v = ev.vectors
+    d["ci"] = {k: M.bootstrap_ci(v, k, seed=1) for k in ("D_um", "sigma_deg", "sigma_branch_deg",
+                                                          "sigma_circular_deg")}
+    # the authors' figure script: end vectors from the trajectory, last sample minus the first (MCS 0)
+    if ev.tracks.shape[1] >= 2:
+        tv = ev.tracks[:, -1, :] - ev.tracks[:, 0, :]
+        mt = M.summarize(tv, cycles)
+        d["trajectory_vectors"] = tv.tolist()
+        d["trajectory_metrics"] = mt.to_dict()
+        d["trajectory_ci"] = {"D_um": M.bootstrap_ci(tv, "D_um", seed=1),
+                              "sigma_branch_deg": M.bootstrap_ci(tv, "sigma_branch_deg", seed=1)}
+    dis = [r.disconnected for r in ev.run_results]
+    d["disconnected_max"] = max((n for run in dis for _, n in run), default=0)
+    d["disconnected_checks"] = sum(len(run) for run in dis)
+    d["cells_end_min"] = min((r.n_cells for r in ev.run_results), default=0)
+    return d
+
+
+def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
+    """Run every (row, version) not cached yet; all their runs share one process pool."""
+    import numpy as np
+    from concurrent.futures import as_completed
+    from cpm.evolution.genome import named_genomes
+    from cpm.evolution.replicates import _collect, _tasks_for, default_jobs, pool, run_task, warm_up
+    os.makedirs(os.path.join(out, "rows"), exist_ok=True)
+    names = named_genomes()
+    results = {}
+    pending = []
+    seen = set()
+    for row in rows:
+        g = names[row.genome_name]["genome"]
+        s = row_seed(seed, str(g), row.scale)
+        for v in versions:
+            key = _row_key(row, v, T, K, seed, zone)
+            path = _cache_path(out, key)
+            if not fresh and os.path.exists(path):
+                with open(path) as f:
+                    results[(row.key, v)] = json.load(f)
+                continue
+            if key in seen:
+                continue
+            seen.add(key)
+            tasks = _tasks_for(g, K, T, s, "cartesian", row.scale, zone, 1, v, "boundary", True, False, 100,
+                               tag=key)
+            pending.append((row, v, key, g, s, tasks))
+    if pending:
+        jobs = default_jobs() if jobs is None else jobs
+        todo = [t for p in pending for t in p[5]]
+        # the longest runs first (cost ~ cells × MCS), so the pool does not end on a long tail
+        todo.sort(key=lambda t: -(t.scale ** 2) * t.cycles)
+        log(f"computing {len(pending)} row(s) x version(s): {len(todo)} runs of T = {T} on {jobs} process(es); "
+            f"cached rows go to {os.path.join(out, 'rows')}/")
+        for v in versions:
+            warm_up(v)
+        t0 = time.perf_counter()
+        by_key = {p[2]: p for p in pending}
+        got = {p[2]: [] for p in pending}
+        if jobs <= 1:
+            it = ((t, run_task(t)) for t in todo)
+        else:
+            ex = pool(jobs)
+            futs = {ex.submit(run_task, t): t for t in todo}
+            it = ((futs[f], f.result()) for f in as_completed(futs))
+        done = 0
+        for t, r in it:
+            done += 1
+            got[t.tag].append(r)
+            row, v, key, g, s, tasks = by_key[t.tag]
+            el = time.perf_counter() - t0
+            sys.stderr.write(f"\r  runs {done}/{len(todo)}  {el:7.1f} s elapsed, ~{el / done * (len(todo) - done):7.0f} s "
+                             f"left   ")
+            sys.stderr.flush()
+            if len(got[key]) == len(tasks):
+                ev = _collect(g, row.genome_name, K, T, s, "cartesian", row.scale, zone, 1, v, got[key],
+                              sum(x.wall_seconds for x in got[key]))
+                d = summarise_row(ev, T)
+                d["row_key"] = key
+                with open(_cache_path(out, key), "w") as f:
+                    json.dump(d, f)
+                sys.stderr.write("\n")
+                log(f"  done: {row.label:34s} CC3D {v:5s}  D = {d['D_um']:6.2f} µm  σ = {d['sigma_deg']:6.2f}°  "
+                    f"({sum(x.wall_seconds for x in got[key]):.0f} s of runs)")
+        sys.stderr.write("\n")
+    for row in rows:
+        for v in versions:
+            key = _row_key(row, v, T, K, seed, zone)
+            if (row.key, v) not in results and os.path.exists(_cache_path(out, key)):
+                with open(_cache_path(out, key)) as f:
+                    results[(row.key, v)] = json.load(f)
+    return results
+
+
+def violations(versions, out, jobs, seed, fresh, cycles, runs, log=print):
+    """Accepted copies with a non-zero Connectivity ΔE, counted on the exact sampler's per-attempt
+    record (hand-crafted right-facing morphology, 100-px zone so the exact sampler is affordable)."""
+    from cpm.evolution.replicates import evaluate
+    res = {}
+    for v in versions:
+        path = os.path.join(out, "rows", f"violations_v{v}_T{cycles}_K{runs}_seed{seed}.json")
+        if not fresh and os.path.exists(path):
+            with open(path) as f:
+                res[v] = json.load(f)
+            continue
+        log(f"counting connectivity-violating copies, CC3D {v} semantics ({runs} runs of T = {cycles}, exact sampler)")
+        t0 = time.perf_counter()
+        ev = evaluate("hand-crafted-right", runs=runs, cycles=cycles, zone=100, cc3d_version=v, seed=seed,
+                      jobs=jobs, count_violations=True, connectivity_check_every=100)
+        per = [r.violations for r in ev.run_results]
+        d = {"version": v, "runs": runs, "cycles": cycles, "per_run": per,
+             "total": {k: sum(x[k] for x in per) for k in per[0]},
+             "disconnected_max": max((n for r in ev.run_results for _, n in r.disconnected), default=0),
+             "D_um": ev.D_um, "seconds": time.perf_counter() - t0}
+        with open(path, "w") as f:
+            json.dump(d, f)
+        res[v] = d
+    return res
+
+
+# ---------------------------------------------------------------------- verdicts
+def _fmt_ci(x, ci, nd=1):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    return f"{x:.{nd}f} [{ci[0]:.{nd}f}, {ci[1]:.{nd}f}]"
+
+
+def _paper_text(p, scale_D=1.0):
+    if not p:
+        return "—", "—"
+    sD = "" if scale_D == 1.0 else f" (×{scale_D:g} → {{}})"
+
+    def d_text():
+        if "D_um" in p:
+            t = f"{p['D_um']}"
+            return t + (sD.format(f"{p['D_um'] * scale_D:.1f}") if sD else "")
+        if "D_um_range" in p:
+            a, b = p["D_um_range"]
+            return f"{a}–{b}" + (sD.format(f"{a * scale_D:.1f}–{b * scale_D:.1f}") if sD else "")
+        if "D_um_min" in p:
+            return f"≥ {p['D_um_min']}" + (sD.format(f"{p['D_um_min'] * scale_D:.1f}") if sD else "")
+        return "—"
+
+    def s_text():
+        if "sigma_deg" in p:
+            return f"{p['sigma_deg']}"
+        if "sigma_deg_range" in p:
+            return f"{p['sigma_deg_range'][0]}–{p['sigma_deg_range'][1]}"
+        if "sigma_deg_max" in p:
+            return f"≤ {p['sigma_deg_max']}"
+        return "—"
+    return d_text(), s_text()
+
+
+def _check(value, ci, p, kind, scale=1.0):
+    """(ok, text) for one statistic against the paper's point / range / bound."""
+    lo, hi = ci
+    if kind == "D":
+        point, rng, bmin, bmax = p.get("D_um"), p.get("D_um_range"), p.get("D_um_min"), None
+    else:
+        point, rng, bmin, bmax = p.get("sigma_deg"), p.get("sigma_deg_range"), None, p.get("sigma_deg_max")
+    unit = "µm" if kind == "D" else "°"
+    name = "D" if kind == "D" else "σ"
+    if point is not None:
+        ref = point * scale
+        ok = lo <= ref <= hi
+        diff = value - ref
+        rel = f", {100 * diff / ref:+.0f} %" if ref else ""
+        if ok:
+            return True, f"{name} consistent (paper {ref:.1f}{unit} inside our CI; ours {diff:+.1f}{unit}{rel})"
+        side = "below" if hi < ref else "above"
+        gap = (ref - hi) if hi < ref else (lo - ref)
+        return False, (f"{name} not consistent: ours {value:.1f}{unit} vs paper {ref:.1f}{unit} "
+                       f"({diff:+.1f}{unit}{rel}); our CI lies {gap:.1f}{unit} {side} it")
+    if rng is not None:
+        a, b = rng[0] * scale, rng[1] * scale
+        ok = hi >= a and lo <= b
+        if ok:
+            return True, f"{name} consistent with the paper's range {a:.1f}–{b:.1f}{unit}"
+        gap = a - hi if hi < a else lo - b
+        return False, f"{name} outside the paper's range {a:.1f}–{b:.1f}{unit} by {gap:.1f}{unit} (CI {lo:.1f}–{hi:.1f})"
+    if bmin is not None:
+        ref = bmin * scale
+        ok = hi >= ref
+        return ok, (f"{name} consistent with ≥ {ref:.1f}{unit}" if ok else
+                    f"{name} below the paper's ≥ {ref:.1f}{unit}: CI upper end {hi:.1f}{unit} ({hi - ref:+.1f}{unit})")
+    if bmax is not None:
+        ok = lo <= bmax
+        return ok, (f"{name} consistent with ≤ {bmax:.1f}{unit}" if ok else
+                    f"{name} above the paper's ≤ {bmax:.1f}{unit}: CI lower end {lo:.1f}{unit} ({lo - bmax:+.1f}{unit})")
+    return True, ""
+
+
+def verdict(row: Row, d: dict, quick_scale: float, other: Optional[dict] = None) -> dict:
+    p = PAPER.get(row.key, {})
+    okD, tD = _check(d["D_um"], d["ci"]["D_um"], p, "D", quick_scale)
+    # the paper's σ came from the authors' script: the smaller of the (−180, 180] and [0, 360) sds
+    okS, tS = _check(d["sigma_branch_deg"], d["ci"]["sigma_branch_deg"], p, "sigma")
+    causes = []
+    if abs(d["sigma_deg"] - d["sigma_branch_deg"]) > 5:
+        causes.append(f"directions straddle ±180°: the plain atan2 sd is {d['sigma_deg']:.0f}°, meaningless here; "
+                      f"compared: the authors' script value (smaller of the two branch cuts) "
+                      f"{d['sigma_branch_deg']:.1f}°, circular {d['sigma_circular_deg']:.1f}°")
+    if not (okD and okS):
+        tm = d.get("trajectory_metrics")
+        if tm and not okD and "D_um" in p:
+            tci = d["trajectory_ci"]["D_um"]
+            ref = p["D_um"] * quick_scale
+            if tci[0] <= ref <= tci[1]:
+                causes.append(f"measured as the authors' figure script does (trajectory MCS 0 → last 400-MCS sample) "
+                              f"D = {tm['D_um']:.1f} [{tci[0]:.1f}, {tci[1]:.1f}] µm, which contains the paper's value: "
+                              f"the measurement window explains it")
+        if other is not None:
+            lo1, hi1 = d["ci"]["D_um"]
+            lo2, hi2 = other["ci"]["D_um"]
+            if hi1 < lo2 or hi2 < lo1:
+                causes.append("4.2.4 and 4.8 semantics give different D (non-overlapping CIs): version semantics matter")
+        if quick_scale != 1.0:
+            causes.append(f"quick run: T = {d['cycles']}, K = {d['runs']}; the paper's D is scaled by T/50 assuming "
+                          f"steady travel, σ is not scaled (it shrinks with T for directed motion), CIs from K = "
+                          f"{d['runs']} runs are wide and, for σ, biased low")
+        elif not causes:
+            causes.append(f"not explained by the measurement window or the version; with K = {d['runs']} runs the "
+                          f"paper's own estimate has a sampling error comparable to our CI, so part of the gap is the "
+                          f"paper's noise; the rest is a model difference (see docs/protocell.md)")
+    return {"ok": okD and okS, "D": tD, "sigma": tS, "causes": causes}
+
+
+# ---------------------------------------------------------------------- report
+def _trend_checks(res, versions, T):
+    import numpy as np
+    lines = []
+    for v in versions:
+        lines.append(f"**CompuCell3D {v} semantics**")
+        dirs = []
+        for key, want in EXPECTED_DIRECTION.items():
+            d = res.get((key, v))
+            if d is None:
+                continue
+            md = d["mean_direction_deg"]
+            off = (md - want + 180) % 360 - 180
+            dirs.append((key, md, off, d["sigma_circular_deg"]))
+        if dirs:
+            ok = all(abs(off) <= max(15.0, 2 * s) for _, _, off, s in dirs)
+            txt = ", ".join(f"{k.split('-')[1]} {md:.0f}° ({off:+.0f}°)" for k, md, off, _ in dirs)
+            lines.append(f"- rotations travel in four directions 90° apart: {'yes' if ok else 'NO'} — mean directions "
+                         f"{txt} (deviation from 0/90/180/270°; tolerance max(15°, 2σ_circ))")
+        sc = [(k, res.get((k, v))) for k in ("right-5", "right-10", "right-15")]
+        if all(x[1] is not None for x in sc):
+            sig = [x[1]["sigma_circular_deg"] for x in sc]
+            per_body = [x[1]["D_um"] / (BODY * s) for s, x in zip((1, 2, 3), sc)]
+            dec = sig[0] > sig[1] > sig[2]
+            dec2 = sig[0] > sig[2]
+            lines.append(f"- σ falls from 5×5 to 15×15: {'yes' if dec else ('overall yes (not monotone)' if dec2 else 'NO')}"
+                         f" — σ_circ {sig[0]:.1f}°, {sig[1]:.1f}°, {sig[2]:.1f}° (paper 14.2°, 9.1°, 8.3°)")
+            pb = per_body[0] > per_body[1] > per_body[2]
+            lines.append(f"- distance per body length falls: {'yes' if pb else 'NO'} — "
+                         f"{100 * per_body[0]:.0f} %, {100 * per_body[1]:.0f} %, {100 * per_body[2]:.0f} % of 50, 100, "
+                         f"150 µm (paper at T = 50: 88 %, 66 %, 37 %)")
+        lines.append("")
+    return lines
+
+
+def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, seconds):
+    import numpy as np
+    from cpm.evolution import figures
+    from cpm.evolution.genome import named_genomes
+    names = named_genomes()
+    figdir = os.path.join(out, "figures")
+    os.makedirs(figdir, exist_ok=True)
+    qs = T / 50.0 if T != 50 else 1.0
+    L = []
+    L.append("# Reproduction: Uppington et al. (2023), protocell locomotion")
+    L.append("")
+    L.append(f"T = {T} actuation cycles, K = {K} runs per row{' (quick mode)' if quick else ''}; master seed {seed}; "
+             f"one {zone}×{zone} walled zone per run; boundary sampler; cartesian layout.  Paper: T = 50, K = 10.")
+    L.append(f"Generated {time.strftime('%Y-%m-%d %H:%M')} on {platform.machine()} with {os.cpu_count()} cores; "
+             f"compute this invocation {seconds:.0f} s (cached rows are not recomputed).")
+    L.append("")
+    L.append("D = mean |p_j| (µm), p_j = final − initial position of the morphology's geometric centre (initial at "
+             "MCS 100, final at the end, as PROTOCELL-MODEL.md).  σ: the plain sd of the atan2 directions; "
+             "σ_s: the authors' script's value (the smaller of the sds in (−180°, 180°] and [0°, 360°)), what the "
+             "paper's numbers are and what the verdict compares; σ_c: circular sd.  Brackets: 95 % percentile "
+             "bootstrap CI over the K runs.")
+    if quick:
+        L.append("")
+        L.append(f"**Quick mode**: the paper's D (at T = 50) is shown scaled by T/50 = {qs:g} (steady travel); σ is "
+                 f"compared unscaled.  Verdicts are indicative only.")
+    L.append("")
+    hdr = "| row | paper D | paper σ |"
+    sep = "|---|---|---|"
+    for v in versions:
+        hdr += f" D {v} | σ / σ_s / σ_c {v} | verdict {v} |"
+        sep += "---|---|---|"
+    L.append(hdr)
+    L.append(sep)
+    details = []
+    table_rows = []
+    for row in rows:
+        pD, pS = _paper_text(PAPER.get(row.key, {}), qs)
+        line = f"| {row.label} | {pD} | {pS} |"
+        tr = {"label": row.label, "versions": {}, "paper": dict(PAPER.get(row.key, {}))}
+        if qs != 1.0:
+            for k in ("D_um", "D_um_min"):
+                if k in tr["paper"]:
+                    tr["paper"][k] = tr["paper"][k] * qs
+            if "D_um_range" in tr["paper"]:
+                tr["paper"]["D_um_range"] = tuple(x * qs for x in tr["paper"]["D_um_range"])
+        for v in versions:
+            d = res.get((row.key, v))
+            if d is None:
+                line += " (not run) | | |"
+                continue
+            other = res.get((row.key, [x for x in versions if x != v][0])) if len(versions) > 1 else None
+            vd = verdict(row, d, qs, other)
+            ci = d["ci"]
+            s_txt = f"{d['sigma_deg']:.1f} / {_fmt_ci(d['sigma_branch_deg'], ci['sigma_branch_deg'])} / " \
+                    f"{d['sigma_circular_deg']:.1f}"
+            line += f" {_fmt_ci(d['D_um'], ci['D_um'])} | {s_txt} | {'consistent' if vd['ok'] else '**not consistent**'} |"
+            details.append((row, v, d, vd))
+            tr["versions"][v] = {"D": d["D_um"], "D_ci": ci["D_um"], "sigma": d["sigma_branch_deg"],
+                                 "sigma_ci": ci["sigma_branch_deg"]}
+        L.append(line)
+        table_rows.append(tr)
+    L.append("")
+    L.append("## Verdicts")
+    L.append("")
+    for row, v, d, vd in details:
+        L.append(f"- **{row.label}**, {v}: {vd['D']}; {vd['sigma']}." + (
+            " Likely cause: " + "; ".join(vd["causes"]) + "." if vd["causes"] else ""))
+    L.append("")
+    L.append("## Trends")
+    L.append("")
+    L += _trend_checks(res, versions, T)
+    # connectivity
+    L.append("## Connectivity under 4.2.4 and 4.8 semantics")
+    L.append("")
+    L.append("CompuCell3D before 4.7 adds the `<Penalty>` (100000) to a copy that breaks a cell locally, 4.7+ adds 64: "
+             "at T = 3, exp(−64/3) ≈ 5·10⁻¹⁰, so a violating copy is accepted only when the other terms gain ≳ 64.")
+    L.append("")
+    if viol:
+        L.append("| semantics | runs × T | violating attempts evaluated | violating copies accepted | accepted copies | "
+                 "cells in pieces (max at 100-MCS checks) |")
+        L.append("|---|---|---|---|---|---|")
+        for v, x in viol.items():
+            t = x["total"]
+            L.append(f"| {v} | {x['runs']} × {x['cycles']} | {t['evaluated_violating']} | {t['accepted_violating']} | "
+                     f"{t['accepted']} | {x['disconnected_max']} |")
+        L.append("")
+        L.append("(hand-crafted right-facing morphology in a 100-px zone with the exact sampler, whose per-attempt "
+                 "record gives each term's ΔE; the boundary sampler runs the same chain.)")
+    frag = []
+    for row in rows:
+        for v in versions:
+            d = res.get((row.key, v))
+            if d is not None:
+                frag.append((row.label, v, d.get("disconnected_max", 0), d.get("disconnected_checks", 0)))
+    if frag:
+        bad = [f for f in frag if f[2]]
+        L.append("")
+        L.append(f"Cells found in more than one piece at the 100-MCS checks of all table runs: "
+                 + ("none." if not bad else "; ".join(f"{a} ({b}): up to {c}" for a, b, c, _ in bad) + "."))
+    L.append("")
+    # figures
+    L.append("## Figures")
+    L.append("")
+    fp = figures.comparison_figure(os.path.join(figdir, "comparison.png"), table_rows,
+                                   title=f"Ours (95 % CI) vs the paper: T = {T}, K = {K}")
+    L.append(f"![comparison](figures/{os.path.basename(fp)})")
+    L.append("")
+    for v in versions:
+        panels11 = []
+        for key in ("evolved-2", "evolved-3", "hand-right", "hand-up", "hand-left", "hand-down"):
+            row = next(r for r in rows if r.key == key) if any(r.key == key for r in rows) else None
+            d = res.get((key, v))
+            if row is None or d is None:
+                continue
+            panels11.append({"vectors": np.asarray(d["vectors"]), "label": row.label,
+                             "genome": names[row.genome_name]["genome"]})
+        if panels11:
+            f = figures.sector_figure(os.path.join(figdir, f"fig11_sectors_{v}.png"), panels11,
+                                      title=f"Fig. 11 style: evolved and hand-crafted morphologies, CC3D {v}, T = {T}, "
+                                            f"K = {K}", shared_radius=True)
+            L.append(f"![fig11 {v}](figures/{os.path.basename(f)})")
+            L.append("")
+        panels12 = []
+        for key, side in (("right-5", "5×5"), ("right-10", "10×10"), ("right-15", "15×15")):
+            d = res.get((key, v))
+            if d is None:
+                continue
+            p = PAPER[key]
+            panels12.append({"vectors": np.asarray(d["vectors"]), "label": f"right-facing {side}",
+                             "paper": {"D_um": p["D_um"], "sigma_deg": p["sigma_deg"]} if not quick else None})
+        if panels12:
+            f = figures.sector_figure(os.path.join(figdir, f"fig12_scaling_{v}.png"), panels12,
+                                      title=f"Fig. 12 style: scaling, CC3D {v}, T = {T}, K = {K}", shared_radius=True)
+            L.append(f"![fig12 {v}](figures/{os.path.basename(f)})")
+            L.append("")
+    v0 = versions[0]
+    L.append(f"End vectors and three trajectories per row (Fig. 4 style, CC3D {v0}):")
+    L.append("")
+    for row in rows:
+        d = res.get((row.key, v0))
+        if d is None:
+            continue
+        tr = np.asarray(d["tracks"])
+        vec = np.asarray(d["vectors"])
+        ini = np.asarray(d["initial"])
+        f = figures.vectors_figure(os.path.join(figdir, f"fig4_{row.key}_{v0}.png"), vec, tr, ini,
+                                   names[row.genome_name]["genome"],
+                                   title=f"{row.label} ({names[row.genome_name]['genome'].rows()})\n"
+                                         f"scale {row.scale}, K = {K}, T = {T}, CC3D {v0}",
+                                   cycles=T, paper=PAPER.get(row.key) if not quick else None)
+        L.append(f"![{row.key}](figures/{os.path.basename(f)})")
+    L.append("")
+    L.append("## Timing")
+    L.append("")
+    L.append("| row | semantics | seconds per run (mean) | kernel share | steppables share |")
+    L.append("|---|---|---|---|---|")
+    for row in rows:
+        for v in versions:
+            d = res.get((row.key, v))
+            if d is None:
+                continue
+            t = d["timing"]
+            L.append(f"| {row.label} | {v} | {t['runs_total'] / max(d['runs'], 1):.1f} | "
+                     f"{100 * t['sweeps'] / t['loop']:.1f} % | {100 * t['steppable_share_of_loop']:.2f} % |")
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write("\n".join(L) + "\n")
+    return os.path.join(out, "report.md"), table_rows, details
+
+
+def main(args) -> int:
+    T = args.cycles or (10 if args.quick else 50)
+    K = args.runs or (4 if args.quick else 10)
+    out = args.out
+    if args.quick and out == "out/reproduce":
+        out = "out/reproduce-quick"
+    versions = tuple(v.strip() for v in args.versions.split(",") if v.strip())
+    rows = ROWS
+    if args.rows:
+        want = [k.strip() for k in args.rows.split(",")]
+        unknown = [k for k in want if k not in {r.key for r in ROWS}]
+        if unknown:
+            print(f"error: unknown row(s) {', '.join(unknown)}; rows: {', '.join(r.key for r in ROWS)}", file=sys.stderr)
+            return 2
+        rows = tuple(r for r in ROWS if r.key in want)
+    zone = args.zone or 400
+    t0 = time.perf_counter()
+    os.makedirs(out, exist_ok=True)
+    log = lambda s: print(s, file=sys.stderr, flush=True)
+    if args.report_only:
+        res = {}
+        for row in rows:
+            for v in versions:
+                p = _cache_path(out, _row_key(row, v, T, K, args.seed, zone))
+                if os.path.exists(p):
+                    with open(p) as f:
+                        res[(row.key, v)] = json.load(f)
+    else:
+        res = compute(rows, versions, T, K, args.seed, zone, args.jobs, out, args.fresh, log)
+    viol = {}
+    if not args.no_violations:
+        vT, vK = (3, 2) if args.quick else (10, 4)
+        if args.report_only:
+            for v in versions:
+                p = os.path.join(out, "rows", f"violations_v{v}_T{vT}_K{vK}_seed{args.seed}.json")
+                if os.path.exists(p):
+                    with open(p) as f:
+                        viol[v] = json.load(f)
+        else:
+            viol = violations(versions, out, args.jobs, args.seed, args.fresh, vT, vK, log)
+    path, table_rows, details = write_report(out, rows, res, versions, T, K, args.seed, zone, viol, args.quick,
+                                             time.perf_counter() - t0)
+    # the table on stdout
+    print(f"T = {T}, K = {K}  (paper: T = 50, K = 10)")
+    print(f"{'row':36s} {'paper D':>10s} {'paper σ':>10s} " + " ".join(
+        f"{'D ' + v:>20s} {'σ_s ' + v:>20s} {'':13s}" for v in versions))
+    for row in rows:
+        pD, pS = _paper_text(PAPER.get(row.key, {}))
+        line = f"{row.label:36s} {pD:>10s} {pS:>10s} "
+        for v in versions:
+            d = res.get((row.key, v))
+            if d is None:
+                line += f"{'—':>20s} {'—':>20s} {'':13s} "
+                continue
+            other = res.get((row.key, [x for x in versions if x != v][0])) if len(versions) > 1 else None
+            vd = verdict(row, d, T / 50.0 if T != 50 else 1.0, other)
+            line += (f"{_fmt_ci(d['D_um'], d['ci']['D_um']):>20s} "
+                     f"{_fmt_ci(d['sigma_branch_deg'], d['ci']['sigma_branch_deg']):>20s} "
+                     f"{'consistent' if vd['ok'] else 'NOT consist.':13s} ")
+        print(line)
+    print(f"report: {path}")
+    return 0
