@@ -56,14 +56,15 @@ def _progress(quiet):
     return show
 
 
-def list_named(stream=sys.stdout) -> int:
+def list_named(stream=None) -> int:
     from cpm.evolution.genome import named_genomes
+    stream = stream or sys.stdout
     for name, e in named_genomes().items():
         print(f"{name:20s} {e['genome']}  {e.get('description', '')}", file=stream)
     return 0
 
 
-def write_outputs(ev, out: str, genome, title: str) -> list:
+def write_outputs(ev, out: str, genome, title: str, label: str = "") -> list:
     import numpy as np
     from cpm.evolution import figures
     os.makedirs(out, exist_ok=True)
@@ -114,7 +115,7 @@ def main(args) -> int:
     label = name or str(genome)
     title = (f"{label}: {genome.rows()}\n{args.layout}, scale {args.scale}, K = {ev.runs} runs, T = {ev.cycles} cycles, "
              f"CompuCell3D {ev.cc3d_version} semantics")
-    files = write_outputs(ev, args.out, genome, title) if args.out else []
+    files = write_outputs(ev, args.out, genome, title, label) if args.out else []
     m = ev.metrics
     if args.json:
         d = {"D_um": m.D_um, "sigma_deg": m.sigma_deg, "sigma_circular_deg": m.sigma_circular_deg, "F": m.F,

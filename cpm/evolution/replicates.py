@@ -434,11 +434,13 @@ def _collect(genome: Genome, name, runs, cycles, seed, layout, scale, zone, zone
                       track_mcs=mcs, metrics=M.summarize(vec, cycles), seconds=seconds, run_results=results)
 
 
-def _check(runs, cycles, layout, scale, zone):
+def _check(runs, cycles, layout, scale, zone, genome=None, zones_per_lattice=1):
     if int(runs) < 1:
         raise GenomeError(f"runs must be >= 1, got {runs}")
     if int(cycles) < 1:
         raise GenomeError(f"cycles must be >= 1 (the initial position is taken at MCS 100), got {cycles}")
+    if genome is not None:                     # validate here, not in a worker
+        build_layout(genome, zone, scale, layout, zones_per_lattice, 1)
     return check_layout(layout), check_scale(scale), int(zone)
 
 
@@ -459,7 +461,7 @@ def evaluate(genome, runs: int = 4, cycles: int = 10, *, layout: str = "cartesia
     simulating."""
     t0 = time.perf_counter()
     g, name = resolve_genome(genome)
-    layout, scale, zone = _check(runs, cycles, layout, scale, zone)
+    layout, scale, zone = _check(runs, cycles, layout, scale, zone, g, zones_per_lattice)
     if g.n_cells == 0:
         z = np.zeros((int(runs), 2))
         return Evaluation(str(g), name, int(runs), int(cycles), layout, scale, zone, int(zones_per_lattice),
@@ -494,6 +496,7 @@ def evaluate_many(genomes: Iterable, runs: int = 4, cycles: int = 10, *, seeds: 
     tasks = []
     for i, gen in enumerate(genomes):
         g, name = resolve_genome(gen)
+        _check(runs, cycles, layout, scale, zone, g, zpl)
         s = int(seeds[i]) if seeds is not None else derive_seed(seed, i)
         items.append((g, name, s))
         if g.n_cells:
