@@ -13,6 +13,7 @@ COMMANDS = {
     "exec": "Run a Python script (e.g. a CC3DCaller batch driver) with CompuCell3D's modules available",
     "measure": "Measure a protocell morphology: K runs of T actuation cycles, the paper's D, sigma and F",
     "reproduce": "Reproduce the protocell paper's table (ours beside the paper's, 4.2.4 and 4.8 semantics)",
+    "evolve": "Evolve protocell morphologies with the paper's genetic algorithm (resumable; processes or a dask cluster)",
 }
 
 
