@@ -2,6 +2,7 @@
 
     sim = cpm.api.simulation("model.cc3d", sampler="exact", seed=1)
     result = cpm.api.run(sim, steps=100, out="out/")
+    res = cpm.api.run_project("project.cc3d", out="out/p")   # a project with Python steppables
 """
 from __future__ import annotations
 
@@ -115,3 +116,14 @@ def write_outputs(sim, result, out, extra=None) -> dict:
         outputs.render_field(sim, os.path.join(out, "field.png"),
                              title=f"{os.path.basename(label)} — MCS {sim.mcs + 1}")
     return outputs.write_summary(sim, result, os.path.join(out, "summary.json"), extra)
+
+
+def run_project(path, out=None, sampler: str = "boundary", seed: Optional[int] = None, steps: Optional[int] = None,
+                cc3d_version: Optional[str] = None, sim_input=None, snapshot_every: int = 0) -> dict:
+    """Run a ``.cc3d`` project with its Python steppables, as ``cpm run`` does, in this process.
+
+    Returns ``{"result": return_object, "summary": ..., "mcs": ...}`` (see ``steppables``).
+    """
+    from steppables.project import run_project_in_process
+    return run_project_in_process(path, out=out, sampler=sampler, seed=seed, steps=steps,
+                                  cc3d_version=cc3d_version, sim_input=sim_input, snapshot_every=snapshot_every)

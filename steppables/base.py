@@ -256,13 +256,18 @@ class SteppableBasePy(SteppablePy):
     newCell = new_cell
 
     def delete_cell(self, cell):
+        """The cell's pixels become Medium, one by one in CompuCell3D's pixel order (x, y, z)."""
+        from cpm.trackers.pixel import cell_pixels
         session = self._need_session("delete_cell")
         cid = cell_id_of(cell, "delete_cell")
         if cid == 0 or not session.sim.cells.is_alive(cid):
             return
-        idx = np.nonzero(session.sim.lattice.field == cid)[0].astype(np.int64)
-        if len(idx):
-            session.cell_field.set_indices(idx, 0)
+        sim = session.sim
+        xyz = cell_pixels(sim, cid)
+        if len(xyz):
+            nx, ny, _ = sim.lattice.dims
+            idx = xyz[:, 0] + nx * (xyz[:, 1] + ny * xyz[:, 2])
+            session.cell_field.set_indices(idx.astype(np.int64), 0)
 
     deleteCell = delete_cell
 
@@ -413,11 +418,13 @@ class SteppableBasePy(SteppablePy):
     getCellBoundaryPixelList = get_cell_boundary_pixel_list
 
     def get_copy_of_cell_pixels(self, cell, format=CC3D_FORMAT):
+        """The cell's pixels (CompuCell3D's order: x, then y, then z), as Point3D or tuples."""
+        from cpm.trackers.pixel import cell_pixels
         sim = self._need_session("get_copy_of_cell_pixels").sim
-        x, y, z = sim.lattice.coords(np.nonzero(sim.lattice.field == cell_id_of(cell))[0])
+        xyz = cell_pixels(sim, cell_id_of(cell)).tolist()
         if format == self.TUPLE_FORMAT:
-            return list(zip(x.tolist(), y.tolist(), z.tolist()))
-        return [Point3D(a, b, c) for a, b, c in zip(x.tolist(), y.tolist(), z.tolist())]
+            return [tuple(p) for p in xyz]
+        return [Point3D(*p) for p in xyz]
 
     getCopyOfCellPixels = get_copy_of_cell_pixels
 

@@ -286,23 +286,26 @@ def run():
     pg.simulation_initialized = True
     registry = pg.steppable_registry
     steppables = registry.ordered()
-    for s in steppables:
-        if hasattr(s, "core_init"):
-            s.core_init()
     runner = Runner(sim, steppables, steps=opts.steps)
     session.runner = runner
-    if pg.execute_step_at_mcs_0 is not None:
-        runner.sweep_at_mcs0 = bool(pg.execute_step_at_mcs_0)
-    if pg.user_stop_simulation_flag:
-        runner.stop_simulation()
-    runner.steer_callbacks.append(session.steering)
-    progress = api.ProgressBar() if opts.progress and not opts.quiet else None
     t0 = time.perf_counter()
+    stage = None
     try:
+        for s in steppables:
+            if hasattr(s, "core_init"):
+                stage = f"{type(s).__name__}.core_init()"
+                s.core_init()
+        stage = None
+        if pg.execute_step_at_mcs_0 is not None:
+            runner.sweep_at_mcs0 = bool(pg.execute_step_at_mcs_0)
+        if pg.user_stop_simulation_flag:
+            runner.stop_simulation()
+        runner.steer_callbacks.append(session.steering)
+        progress = api.ProgressBar() if opts.progress and not opts.quiet else None
         pg.result = api.run(sim, out=out, progress=progress, snapshot_every=opts.snapshot_every, runner=runner)
     except BaseException as e:
         pg.result = runner.result
-        pg.error = (e, _where(runner))
+        pg.error = (e, stage or _where(runner) or "the simulation (engine or steering)")
         if out:
             write_run_folder(pg, out, time.perf_counter() - t0)
         raise

@@ -17,7 +17,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from cpm.cells import CLUSTER, TYPE
+from cpm.cells import ALIVE, CLUSTER, TYPE
 
 
 class CellList:
@@ -29,7 +29,7 @@ class CellList:
         cells = inv.sim.cells
         for cid in inv.alive_ids():
             # live: a cell destroyed while iterating is skipped (CompuCell3D would crash)
-            if cells.ci[cid, 2]:
+            if cells.ci[cid, ALIVE]:
                 yield inv.view(cid)
 
     def __len__(self):

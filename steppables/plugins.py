@@ -163,28 +163,14 @@ class CenterOfMassPlugin(_LatticePlugin):
 
 
 class NeighborTrackerPlugin(_LatticePlugin):
-    """Neighbours of a cell with the common surface area: the number of first-order
-    pixel-pair contacts (cc3d-semantics §5.5), Medium as ``None``."""
+    """Neighbours of a cell with the common surface area (first-order pixel-pair contacts,
+    cc3d-semantics §5.5), Medium as ``None``; from ``cpm.trackers.neighbor`` (one pass over
+    the lattice for all cells, cached until the lattice changes)."""
     name = "NeighborTracker"
 
     def _table(self):
-        def build():
-            from cpm.energy.base import neighbor_pairs
-            from cpm.neighbors import offsets
-            sim = self._sim
-            lat = sim.lattice
-            off = offsets(1, lat.dims).astype(np.int64)
-            a, b, _ = neighbor_pairs(lat.field, lat.dims, lat.periodic_arr, off)
-            m = a != b
-            a, b = a[m].astype(np.int64), b[m].astype(np.int64)
-            key = a * (int(b.max(initial=0)) + 1) + b
-            keys, counts = np.unique(key, return_counts=True)
-            nb = int(b.max(initial=0)) + 1
-            table = defaultdict(list)
-            for k, c in zip(keys.tolist(), counts.tolist()):
-                table[k // nb].append((k % nb, c))
-            return table
-        return self._cached(build)
+        from cpm.trackers.neighbor import neighbor_table
+        return self._cached(lambda: neighbor_table(self._sim))
 
     def neighbor_data(self, cell):
         """[(neighbour cell or None, common surface area), ...], Medium first, then ascending id."""
@@ -211,61 +197,42 @@ class PixelTrackerData:
         return f"PixelTrackerData({self.pixel})"
 
 
+def _pixel_data(xyz):
+    return [PixelTrackerData(a, b, c) for a, b, c in xyz.tolist()]
+
+
 class PixelTrackerPlugin(_LatticePlugin):
+    """A cell's pixels in CompuCell3D's PixelTracker order (x, then y, then z ascending), from
+    ``cpm.trackers.pixel`` (one index of every cell's pixels, cached until the lattice changes)."""
     name = "PixelTracker"
 
-    def _by_cell(self):
-        def build():
-            f = self._sim.lattice.field
-            order = np.argsort(f, kind="stable")
-            ids = f[order]
-            cuts = np.flatnonzero(np.diff(ids)) + 1
-            starts = np.concatenate(([0], cuts))
-            return {int(ids[s]): order[s:e] for s, e in zip(starts, np.concatenate((cuts, [len(ids)])))}
-        return self._cached(build)
+    def _index(self):
+        from cpm.trackers.pixel import PixelIndex
+        return self._cached(lambda: PixelIndex(self._sim))
 
     def pixel_indices(self, cell) -> np.ndarray:
         """cpm extension: flat indices of the cell's pixels, ascending."""
-        return self._by_cell().get(cell_id_of(cell, "pixels"), np.zeros(0, dtype=np.int64))
+        return self._index().pixel_indices(cell_id_of(cell, "pixels"))
+
+    def pixel_xyz(self, cell) -> np.ndarray:
+        """cpm extension: (n, 3) pixel coordinates in CompuCell3D's order."""
+        return self._index().pixels(cell_id_of(cell, "pixels"))
 
     def pixel_data(self, cell):
-        x, y, z = self._sim.lattice.coords(self.pixel_indices(cell))
-        return [PixelTrackerData(a, b, c) for a, b, c in zip(x.tolist(), y.tolist(), z.tolist())]
+        return _pixel_data(self.pixel_xyz(cell))
 
     def getPixelTrackerData(self, data):
         return data
 
 
 class BoundaryPixelTrackerPlugin(PixelTrackerPlugin):
-    """Pixels of a cell with at least one neighbour (of the given order; default 1) not in the cell."""
+    """Pixels of a cell with a valid neighbour (shells 1..order; default: the tracker's XML
+    NeighborOrder, else 1) owned by another cell or Medium, from ``cpm.trackers.pixel``."""
     name = "BoundaryPixelTracker"
 
     def boundary_pixel_data(self, cell, neighbor_order=-1):
-        from cpm.neighbors import neighbor_index, offsets
-        sim = self._sim
-        lat = sim.lattice
-        order = 1 if neighbor_order is None or neighbor_order <= 0 else int(neighbor_order)
-        off = offsets(order, lat.dims).astype(np.int64)
-        cid = cell_id_of(cell, "boundary pixels")
-        idx = self.pixel_indices(cell)
-        nx, ny, nz = lat.dims
-        per = lat.periodic_arr
-        x, y, z = lat.coords(idx)
-        edge = np.zeros(len(idx), dtype=bool)
-        for dx, dy, dz in off:
-            coords, ok = [], np.ones(len(idx), dtype=bool)
-            for c, d, n, p in ((x, dx, nx, per[0]), (y, dy, ny, per[1]), (z, dz, nz, per[2])):
-                q = c + d
-                if p:
-                    q = q % n
-                else:
-                    ok &= (q >= 0) & (q < n)
-                coords.append(q)
-            qi = coords[0] + nx * (coords[1] + ny * coords[2])
-            nb = np.where(ok, lat.field[np.where(ok, qi, 0)], cid)
-            edge |= ok & (nb != cid)
-        xs, ys, zs = x[edge], y[edge], z[edge]
-        return [PixelTrackerData(a, b, c) for a, b, c in zip(xs.tolist(), ys.tolist(), zs.tolist())]
+        order = None if neighbor_order is None or neighbor_order <= 0 else int(neighbor_order)
+        return _pixel_data(self._index().boundary(cell_id_of(cell, "boundary pixels"), order))
 
 
 class MomentOfInertiaPlugin(_LatticePlugin):

@@ -131,7 +131,7 @@ def report_error(e, pg, stream=None) -> None:
     where = pg.error[1] if pg.error is not None and pg.error[0] is e else None
     mcs = pg.result.mcs if pg.result is not None else None
     if where:
-        print(f"error: steppable {where} raised {type(e).__name__} (after {mcs} completed MCS)", file=stream)
+        print(f"error: {where} raised {type(e).__name__} (after {mcs} completed MCS)", file=stream)
     else:
         print(f"error: the project's Python script raised {type(e).__name__}", file=stream)
     print(user_traceback(e), file=stream, end="")
@@ -184,3 +184,33 @@ def run_project(path, args, out) -> int:
         print_summary(summary, out, time.perf_counter() - t0)
     from cpm.commands.run import replay_status
     return replay_status(result)
+
+
+def run_project_in_process(path, out=None, sampler="boundary", seed=None, steps=None, cc3d_version=None,
+                           sim_input=None, snapshot_every=0):
+    """Library entry (``cpm.api.run_project``): run a project with its Python steppables.
+
+    Returns ``{"result": return_object, "summary": summary.json content or None,
+    "mcs": MCS completed}``; raises what the project raised (after writing the run folder
+    when ``out`` is given).
+    """
+    from .compat import aliases
+    from .returns import write_return_object
+    with aliases():
+        setup.resetGlobals()
+        pg = setup.persistent_globals
+        pg.cpm_options = setup.RunOptions(sampler=sampler, seed=seed, cc3d_version=cc3d_version, steps=steps,
+                                          out=None if out is None else str(out), snapshot_every=snapshot_every)
+        pg.set_output_dir(out)
+        pg.input_object = sim_input
+        exec_project(path)
+        if not pg.run_called:
+            raise RuntimeError(f"{path}: the project's Python script never called CompuCellSetup.run()")
+        if out is not None:
+            write_return_object(pg.return_object, os.path.join(str(out), "return_object.json"))
+        summary = pg.summary
+        if summary is None and pg.session is not None:
+            from cpm.io.outputs import summary_dict
+            summary = summary_dict(pg.session.sim, pg.result)
+        return {"result": pg.return_object, "summary": summary,
+                "mcs": pg.result.mcs if pg.result is not None else 0}

@@ -8,6 +8,13 @@ from steppables import RunBeforeMCSSteppableBasePy, SteppableBasePy
 from tests.helpers import contact, fill_random_cells, make_model, surface, volume
 
 
+def tracked_plugins():
+    """Per-cell Volume, Surface, Contact with the CenterOfMass and MomentOfInertia trackers: the
+    second of the two kernels these tests share (the first: small_sim's Volume + Contact)."""
+    return dict(plugins=[volume(mode="by_cell"), surface(target=20, lam=0.5), contact()],
+                implicit=("CenterOfMass", "MomentOfInertia"))
+
+
 def small_sim(dims=(24, 24, 1), sampler="boundary", seed=1, n_cells=8, plugins=None, version=None, **kw):
     m = make_model(dims=dims, plugins=plugins if plugins is not None else [volume(), contact()], **kw)
     sim = Simulation(m, sampler=sampler, seed=seed, cc3d_version=version)

@@ -95,3 +95,12 @@ def test_batch_example(tmp_path, capsys):
         s = json.loads((out / r["tag"] / "summary.json").read_text())
         assert s["mcs"] == 21                                             # set_max_mcs from sim_input
     assert "T30_r0" in capsys.readouterr().out
+
+
+def test_api_run_project(tmp_path):
+    from cpm import api
+    p = make_project(tmp_path / "proj", steps=4)
+    r = api.run_project(p, seed=3, sim_input={"x": 1})
+    assert r["mcs"] == 4 and r["result"]["mcs"] == 3 and r["summary"]["sweeps"] == 3
+    r = api.run_project(p, out=tmp_path / "o", steps=2)
+    assert r["mcs"] == 2 and (tmp_path / "o" / "return_object.json").exists()

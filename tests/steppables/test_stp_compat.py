@@ -12,7 +12,7 @@ from steppables import SteppableBasePy, run_steppables
 from steppables.compat import aliases
 from steppables.plugins import PLUGIN_ATTRIBUTES
 from tests.helpers import contact, volume
-from tests.steppables.stp_helpers import small_sim
+from tests.steppables.stp_helpers import small_sim, tracked_plugins
 from tests.steppables.test_stp_cells import in_start
 
 
@@ -139,7 +139,7 @@ class TargetWriter(SteppableBasePy):
 
 @pytest.mark.parametrize("sampler", ["boundary", "exact"])
 def test_writing_targets_every_mcs_never_recompiles(sampler):
-    sim = small_sim(plugins=[volume(mode="by_cell"), contact()], sampler=sampler)
+    sim = small_sim(sampler=sampler, **tracked_plugins())
     K = sim.K
     sweep = K.sweep_boundary if sampler == "boundary" else K.sweep_exact
     run_steppables(sim, [TargetWriter(frequency=1)], steps=3)

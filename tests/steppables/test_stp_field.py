@@ -7,7 +7,7 @@ import pytest
 from steppables import SteppableBasePy, run_steppables
 from tests.engine.test_bookkeeping import check_tracked_state
 from tests.helpers import contact, surface, volume
-from tests.steppables.stp_helpers import small_sim
+from tests.steppables.stp_helpers import small_sim, tracked_plugins
 from tests.steppables.test_stp_cells import in_start
 
 
@@ -119,9 +119,7 @@ GEOMS = [((26, 24, 1), ("NoFlux", "NoFlux", "NoFlux")),
 @pytest.mark.parametrize("geom", GEOMS, ids=["2D-noflux", "2D-periodic", "3D-mixed"])
 def test_steppable_writes_keep_every_tracked_quantity_exact(geom, sampler):
     dims, bnd = geom
-    plugins = [volume(mode="by_cell"), surface(target=20, lam=0.5), contact()]
-    sim = small_sim(dims=dims, boundary=bnd, sampler=sampler, n_cells=10, plugins=plugins,
-                    implicit=("CenterOfMass", "MomentOfInertia"), temperature=8.0)
+    sim = small_sim(dims=dims, boundary=bnd, sampler=sampler, n_cells=10, temperature=8.0, **tracked_plugins())
     assert {"surface", "com", "inertia"} <= sim.trackers
     run_steppables(sim, [Scrambler(5)], steps=30)
     assert sim.stats.accepted > 0

@@ -177,3 +177,24 @@ def test_cellsort_python_example(tmp_path):
     assert ro["condensing"] + ro["noncondensing"] == ro["cells"]
     assert [h[0] for h in ro["unlike_fraction"]] == [0, 50]
     assert 0 < ro["unlike_fraction"][-1][1] < 1
+
+
+def test_error_in_core_init_is_reported_with_where(tmp_path, capsys):
+    main = textwrap.dedent('''
+        from cc3d import CompuCellSetup
+        from cc3d.core.PySteppables import SteppableBasePy
+
+
+        class Clash(SteppableBasePy):
+            A = "a class attribute named like the cell type A"
+
+
+        CompuCellSetup.register_steppable(steppable=Clash(frequency=1))
+        CompuCellSetup.run()
+        ''')
+    p = make_project(tmp_path / "proj", main=main)
+    out = tmp_path / "out"
+    assert run_cli(p, out) == 1
+    assert "Attribute A already exists" in capsys.readouterr().err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["error_in"] == "Clash.core_init()" and s["mcs"] == 0

@@ -21,7 +21,7 @@ XML = """<CompuCell3D>
     <CellType TypeId="1" TypeName="A" id="typeA"/>
   </Plugin>
   <Plugin Name="Volume">
-    <VolumeEnergyParameters CellType="A" LambdaVolume="2.0" TargetVolume="25" id="volA"/>
+    <TargetVolume id="volA" Unit="px">25</TargetVolume><LambdaVolume>2.0</LambdaVolume>
   </Plugin>
   <Plugin Name="Contact">
     <Energy Type1="Medium" Type2="Medium">0</Energy>
@@ -51,8 +51,8 @@ def test_id_index_values_and_scope():
     assert float(loc.get_xml_element("temp").cdata) == 10.5
     assert loc.get_xml_element("steps").cdata == "12"
     el = loc.get_xml_element("volA")
-    assert (el.CellType, el.LambdaVolume, el.TargetVolume) == ("A", "2.0", "25")   # strings
-    assert el.cdata == ""
+    assert (el.cdata, el.Unit) == ("25", "px")                        # strings
+    assert loc.get_xml_element("eMA").Type2 == "A"
     assert loc.get_xml_element("typeA").TypeName == "A"
     assert loc.get_xml_element("nproc").cdata == "1"                 # inside Metadata
     assert loc.get_xml_element("width").cdata == "5"                 # deep inside a Steppable
@@ -64,8 +64,8 @@ def test_id_index_values_and_scope():
 def test_assignment_rules():
     loc = XMLIdLocator(parse_xml_string(XML).xml_root)
     el = loc.get_xml_element("volA")
-    el.TargetVolume = 30.5
-    assert el.TargetVolume == "30.5" and el.dirty                    # str(value) into the XML
+    el.Unit = 30.5
+    assert el.Unit == "30.5" and el.dirty                            # str(value) into the XML
     with pytest.raises(AttributeError, match="not assignable"):
         el.Brand_new = 1
     t = loc.get_xml_element("temp")
@@ -90,10 +90,10 @@ class Steer(SteppableBasePy):
 
     def step(self, mcs):
         sim = self._session.sim
-        self.log.append((mcs, float(sim.acc[0]), float(sim.TP[0][0][1]), float(sim.TP[1][0][0, 1])))
+        self.log.append((mcs, float(sim.acc[0]), float(sim.TP[0][0][0]), float(sim.TP[1][0][0, 1])))
         if mcs == 2:
             self.get_xml_element("temp").cdata = 4.25
-            self.get_xml_element("volA").TargetVolume = 40
+            self.get_xml_element("volA").cdata = 40
             self.get_xml_element("eMA").cdata = 7
             # not applied until the end of the MCS
             assert float(sim.acc[0]) == 10.5
