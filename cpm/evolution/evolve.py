@@ -210,6 +210,9 @@ def load_config(path: Optional[str] = None, overrides: Optional[dict] = None) ->
     env = os.environ.get(FITNESS_ENV)
     if env:
         cfg = validate({**cfg, "fitness": env})
+    delay = os.environ.get("CPM_EVOLVE_STUB_DELAY")
+    if delay:
+        cfg = validate({**cfg, "stub_delay": float(delay)})
     return cfg
 
 
