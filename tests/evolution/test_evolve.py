@@ -189,3 +189,15 @@ def test_seeds_depend_on_generation_and_index_only():
     s = {E.individual_seed(1, g, i) for g in range(5) for i in range(32)}
     assert len(s) == 160
     assert E.individual_seed(1, 2, 3) == E.individual_seed(1, 2, 3) != E.individual_seed(2, 2, 3)
+
+
+def test_real_simulation_smoke(tmp_path):
+    """One real generation: population 4, T = 1, K = 1 (about 10 s)."""
+    cfg = E.load_config(CONFIG, {"population": 4, "generations": 1, "runs": 1, "cycles": 1})
+    assert cfg["fitness"] == "simulation" or os.environ.get(E.FITNESS_ENV)
+    assert (cfg["survivors"], cfg["children"], cfg["random"]) == (2, 2, 0)
+    ck = E.run(cfg, str(tmp_path / "r"), workers=1, progress=False)
+    res = ck["history"][0]["results"]
+    assert len(res) == 4 and all(np.isfinite(r["F"]) and len(r["vectors"]) == 1 for r in res)
+    assert len(ck["next_population"]) == 4
+    assert os.path.exists(tmp_path / "r" / "fig5_fitness.png")
