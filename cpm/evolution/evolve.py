@@ -545,7 +545,9 @@ def plot(out: str, top_fraction: float = 0.2) -> list:
         tot = sum(counts.values())
         comp.append([counts[c] / tot for c in CODES])
     files = []
+    from matplotlib.ticker import MaxNLocator
     fig, ax = plt.subplots(figsize=(6, 4))
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.fill_between(xs, lo, hi, color="#9ecae1", alpha=0.6, label=f"range of top {int(top_fraction * 100)} %")
     ax.plot(xs, mean, color="#08519c", lw=1.8, label=f"mean of top {int(top_fraction * 100)} %")
     ax.set_xlabel("generation")
@@ -557,6 +559,7 @@ def plot(out: str, top_fraction: float = 0.2) -> list:
     fig.savefig(files[-1], dpi=130)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6, 4))
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     comp_a = np.array(comp).T
     colours = [COLOUR_OF_CODE[c] if c else "#dddddd" for c in CODES]
     ax.stackplot(xs, comp_a, labels=[STATE_OF_CODE[c] for c in CODES], colors=colours, edgecolor="0.4", lw=0.3)
