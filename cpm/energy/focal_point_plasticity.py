@@ -34,7 +34,7 @@ such internal link.
 
 Storage (all in ``P``; the kernel never allocates): a link table with a free-slot stack,
 and per cell and kind a singly linked list threaded through the table (insertion order).
-Capacity is kept at ``live links + cell capacity × max links a type can form``, which
+Capacity is kept at ``live links + ½ × cell capacity × max links a type can gain``, which
 bounds what any kernel call can create; Python-side creation grows the arrays between
 kernel calls.  The Python API (CompuCell3D's method names) is :class:`cpm.energy.fpp_api.
 FocalPointPlasticityPlugin`, reachable as ``term.plugin`` or :func:`get_plugin(sim)`.
@@ -780,7 +780,10 @@ class FocalPointPlasticityTerm:
         return self.P
 
     def _needed(self, sim, extra: int = 0) -> int:
-        return int(self.st[S_LIVE]) + extra + sim.cells.capacity * max(self.max_gain, 1) + 16
+        """Slots a kernel call can need: a link forms only while both cells have fewer than
+        n(pair) links to the other's type, so during one call a cell gains at most
+        Σ_B n(type, B) (both kinds) and the live links grow by at most half the sum over cells."""
+        return int(self.st[S_LIVE]) + extra + (sim.cells.capacity * max(self.max_gain, 1) + 1) // 2 + 16
 
     def _grow_links(self, need: int) -> bool:
         cap = self.li.shape[0]
