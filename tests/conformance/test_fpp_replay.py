@@ -9,7 +9,10 @@ is the CSV rounding (≤ 5e-7): the FPP column is held to 1e-6, well below one f
 of the larger energies in these traces (≈ 4e-6 at |E| ≈ 50), so a different rounding
 order would show.
 
-ExternalPotential (in every one of these scenes) is being written concurrently: until
+Beyond the replay, the exact sampler regenerates each whole trace (TestOutputGenerate,
+Legacy stream, seed 1): links then form and break inside our own sweeps.
+
+ExternalPotential (in every one of these scenes) was written concurrently: until
 ``cpm.energy.TERMS`` has it, the replay adds its recorded ΔE to ours for the probability
 check and lists it in ``missing_terms``; once it exists its column is checked too.
 """
@@ -121,3 +124,38 @@ def test_cpm_run_passes_fpp_testrun(tmp_path, name):
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr + p.stdout
     assert f"TestRun passed: {rows} recorded attempts" in p.stdout
+
+
+SWEEPS = {   # whole sweeps each recorded trace covers (tests/unit/test_site_selection.py)
+    "FocalPointPlasticity_test_run": 12,
+    "FocalPointPlasticityCustom_test_run": 12,
+    "FocalPointPlasticityAnchorsPython_test_run": 12,
+    "FocalPointPlasticityCompartmentsPython_test_run": 11,
+    "FocalPointPlasticityCompartmentsPython3D_test_run": 3,
+}
+
+
+@pytest.mark.parametrize("name", list(SWEEPS))
+def test_exact_sampler_regenerates_fpp_trace(tmp_path, name):
+    """With <TestOutputGenerate/> the exact sampler (Legacy stream, seed 1) writes CompuCell3D's
+    trace again row for row: same attempts, outcomes, probabilities and per-term ΔE (links
+    formed and broken inside the sweeps, not by replaying the recorded outcomes)."""
+    import shutil
+    from cpm import api
+    from tests.conformance.test_exact_stream import compare_traces
+    if not CONFORMANCE.exists():
+        pytest.skip("conformance data not available")
+    if "ExternalPotential" not in TERMS:
+        pytest.skip("these scenes also need ExternalPotential, not implemented yet")
+    dst = tmp_path / name
+    shutil.copytree(CONFORMANCE / name, dst)
+    (dst / "potts_data_output.csv").rename(dst / "recorded.csv")
+    for xml in (dst / "Simulation").glob("*.xml"):
+        xml.write_text(xml.read_text().replace("<TestRun/>", "<TestOutputGenerate/>"))
+    out = tmp_path / "out"
+    sim = api.simulation(str(next(dst.glob("*.cc3d"))), sampler="exact", output_dir=str(out))
+    _steppable_start(name, sim)
+    api.run(sim, steps=SWEEPS[name], out=str(out))
+    rec, ours = read_trace(dst / "recorded.csv"), read_trace(out / "potts_data_output.csv")
+    assert rec.n_rows == SCENES[name][0]
+    compare_traces(rec, ours)
