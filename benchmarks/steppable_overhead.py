@@ -1,7 +1,9 @@
 """What calling Python steppables costs: MCS/s of the peer scene with per-cell Volume
 (targets set once) without steppables, and with a steppable run every MCS that touches
-every cell (reads volume, writes targetVolume and lambdaVolume), plus a read-only
-variant; both samplers.  Prints a table and writes JSON.
+every cell: reading id, type, volume and targetVolume; writing targetVolume and
+lambdaVolume; reading the centre of mass with no CenterOfMass tracker compiled in (the
+lattice fallback); both samplers.  Prints a table and writes JSON ("Python ms/MCS" is
+the loop time outside the sweeps, per MCS).
 
     python benchmarks/steppable_overhead.py [--quick] [--json out/bench/steppable_overhead.json]
 
@@ -50,12 +52,23 @@ class TouchEveryCell(SteppableBasePy):
 
 
 class ReadEveryCell(SteppableBasePy):
-    """Every MCS: read each cell's volume, surface and centre of mass."""
+    """Every MCS: read each cell's id, type, volume and targetVolume."""
 
     def step(self, mcs):
         s = 0.0
         for c in self.cell_list:
-            s += c.volume + c.xCOM + c.yCOM
+            s += c.id + c.type + c.volume + c.targetVolume
+        self.total = s
+
+
+class ReadCOM(SteppableBasePy):
+    """Every MCS: read each cell's centre of mass.  The scene has no CenterOfMass tracker, so
+    this is the lattice fallback (one pass over the lattice per MCS, then cached)."""
+
+    def step(self, mcs):
+        s = 0.0
+        for c in self.cell_list:
+            s += c.xCOM + c.yCOM
         self.total = s
 
 
@@ -63,6 +76,7 @@ VARIANTS = {
     "no steppable": [],
     "read every cell": [ReadEveryCell],
     "write every cell": [TouchEveryCell],
+    "COM, no tracker": [ReadCOM],
 }
 
 

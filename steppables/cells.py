@@ -63,15 +63,19 @@ def _cp_property(col, name):
         return float(self._inv.sim.cells.cp[self._id, col])
 
     def setter(self, value):
-        self._inv.sim.cells.cp[self._id, col] = _real(value, name)
+        if value.__class__ is not float:
+            value = _real(value, name)
+        self._inv.sim.cells.cp[self._id, col] = value
     return property(getter, setter, doc=f"cell.{name} (float32, writable)")
 
 
 def _real(value, name):
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"cell.{name} takes a number, got {type(value).__name__} {value!r}") from None
+    if not isinstance(value, (str, bytes)):
+        try:
+            return float(value)
+        except (TypeError, ValueError):
+            pass
+    raise TypeError(f"cell.{name} takes a number, got {type(value).__name__} {value!r}")
 
 
 class CellG:
@@ -168,7 +172,7 @@ class CellG:
         return float(self._inv.sim.cells.cf[self._id, FLUCT])
 
     def _set_fluct(self, value):
-        self._inv.sim.cells.cf[self._id, FLUCT] = _real(value, "fluctAmpl")
+        self._inv.sim.cells.cf[self._id, FLUCT] = value if value.__class__ is float else _real(value, "fluctAmpl")
 
     fluctAmpl = property(_get_fluct, _set_fluct, doc="per-cell fluctuation amplitude (negative = unset)")
 
@@ -195,13 +199,9 @@ class CellG:
     del _n
 
     # ---------------------------------------------------------------- misc
-    def __setattr__(self, name, value):
-        # properties (writable or not) handle their own names; anything else is a new attribute
-        if hasattr(type(self), name):
-            object.__setattr__(self, name, value)
-            return
-        raise AttributeError(f"CompuCell3D cells take no new attributes (cell.{name}); store per-cell data "
-                             f"in cell.dict['{name}']")
+    # No __setattr__ override (it would double the cost of every parameter write): a new
+    # attribute fails through __slots__ ("'CellG' object has no attribute ..."), as
+    # CompuCell3D's SWIG cells refuse new attributes; per-cell data goes in cell.dict.
 
     @property
     def alive(self) -> bool:

@@ -112,6 +112,7 @@ class PersistentGlobals:
         self.error = None                       # (exception, where) when a steppable raised
         self.warned = set()
         self.run_called = False
+        self.model_only = False                 # load_project_model: stop in run() with the model
 
     def set_output_dir(self, output_dir) -> None:
         self._output_dir = None if output_dir is None else str(output_dir)
@@ -150,6 +151,14 @@ def resetGlobals() -> None:
 
 
 reset_globals = resetGlobals
+
+
+class ModelCaptured(BaseException):
+    """Raised by run() when only the model was asked for (load_project_model)."""
+
+    def __init__(self, model):
+        super().__init__("model captured")
+        self.model = model
 
 
 def current_session():
@@ -273,6 +282,8 @@ def run():
     pg.run_called = True
     opts = pg.cpm_options
     model = _load_model(pg, opts)
+    if pg.model_only:
+        raise ModelCaptured(model)
     for w in getattr(model, "warnings", []) or []:
         if not opts.quiet:
             print(f"warning: {w}", file=sys.stderr)

@@ -214,3 +214,23 @@ def run_project_in_process(path, out=None, sampler="boundary", seed=None, steps=
             summary = summary_dict(pg.session.sim, pg.result)
         return {"result": pg.return_object, "summary": summary,
                 "mcs": pg.result.mcs if pg.result is not None else 0}
+
+
+def load_project_model(path, cc3d_version=None):
+    """The ModelSpec a project's main script builds (its Python XML, or the XMLScript),
+    without running anything: the script is exec'd up to ``CompuCellSetup.run()``.
+    For ``cpm validate`` of projects whose XML comes from Python."""
+    from .compat import aliases
+    saved = setup.persistent_globals
+    with aliases():
+        setup.resetGlobals()
+        pg = setup.persistent_globals
+        pg.model_only = True
+        pg.cpm_options.cc3d_version = cc3d_version
+        try:
+            exec_project(path)
+        except setup.ModelCaptured as c:
+            return c.model
+        finally:
+            setup.persistent_globals = saved
+    raise RuntimeError(f"{path}: the project's Python script never called CompuCellSetup.run()")

@@ -58,6 +58,11 @@ def test_writable_attributes_go_to_the_engine_arrays_in_float32():
             cell.type = 7
         with pytest.raises(TypeError):
             cell.targetVolume = "big"
+        with pytest.raises(TypeError):
+            cell.lambdaVolume = "3"                               # no string parsing (SWIG's float)
+        cell.targetVolume = 7                                     # ints and NumPy numbers are fine
+        cell.targetVolume = np.float64(7.5)
+        assert cell.targetVolume == 7.5
         for a in WRITABLE:
             setattr(cell, a, getattr(cell, a))
     in_start(body)
@@ -85,8 +90,8 @@ def test_dict_new_attributes_identity_and_fetch():
         assert s.cell_field[*_a_pixel(s, c)] is c
         with pytest.raises(AttributeError, match="can only be modified"):
             c.dict = {}
-        with pytest.raises(AttributeError, match="no new attributes"):
-            c.speed = 2
+        with pytest.raises(AttributeError, match="speed"):
+            c.speed = 2                                           # no new attributes: use cell.dict
         assert s.fetch_cell_by_id(10 ** 6) is None and s.fetch_cell_by_id(0) is None
         with pytest.raises(NotImplementedError, match="ecc"):
             c.ecc

@@ -198,3 +198,12 @@ def test_error_in_core_init_is_reported_with_where(tmp_path, capsys):
     assert "Attribute A already exists" in capsys.readouterr().err
     s = json.loads((out / "summary.json").read_text())
     assert s["error_in"] == "Clash.core_init()" and s["mcs"] == 0
+
+
+def test_load_project_model_without_running(tmp_path):
+    from steppables.project import load_project_model
+    m = load_project_model(ROOT / "models" / "cellsort_python" / "cellsort_python.cc3d")
+    assert m.potts.dim == (80, 80, 1) and m.plugin("NeighborTracker") is not None
+    p = make_project(tmp_path / "proj", xml_in_python=True, xml_script=False)
+    assert load_project_model(p).potts.temperature == 99.0
+    assert not any(k == "cc3d" or k.startswith("cc3d.") for k in sys.modules)
