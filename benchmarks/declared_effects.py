@@ -59,6 +59,7 @@ SETS = {
     "+ExternalPotential 0 (per cell)": (EXTPOT0_CELL, "inert", "base"),
     "+ExternalPotential 0 (global)": (EXTPOT0_GLOBAL, "inert", "base"),
     "+Secretion (no fields)": (SECR, "inert", "base"),
+    "+CenterOfMass (tracker only)": (COM, "tracker", "base"),
 }
 SLOW_COMPILE = {"+FocalPointPlasticity", "protocell terms"}
 
