@@ -21,7 +21,8 @@ for 2D lattices: one dimension must be 1.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from cpm.kernels.jit import hot
 
 from cpm.kernels.compose import TermKernel
 from cpm.neighbors import neighbor_index
@@ -49,7 +50,7 @@ def ring_offsets(dims) -> np.ndarray:
     return np.array(_RINGS[axis], dtype=np.int64)
 
 
-@njit(cache=True)
+@hot
 def ring_cells(x, y, z, S, ring, out):
     """σ of the 8 ring positions (the cell at (0,0,0) for an out-of-lattice position)."""
     field = S[0]
@@ -61,7 +62,7 @@ def ring_cells(x, y, z, S, ring, out):
         out[i] = field[q] if q >= 0 else field[0]
 
 
-@njit(cache=True)
+@hot
 def violates(x, y, z, new, old, S, ring, first):
     """True when CompuCell3D's Connectivity plugin would charge its penalty (old != Medium)."""
     field = S[0]
@@ -88,7 +89,7 @@ def violates(x, y, z, new, old, S, ring, first):
     return count != 2
 
 
-@njit(cache=True)
+@hot
 def delta(idx, x, y, z, new, old, S, P):
     if old == 0:
         return 0.0

@@ -25,13 +25,16 @@ cell's pixels there (plus tgt for new, which must then touch new through a 1st-o
 neighbour) must be connected among themselves through 1st-order neighbours; otherwise +1
 for that cell (if subject).  An old cell without pixels in the block passes.
 
-Not implemented: the legacy per-cell ``setConnectivityStrength`` API (superseded by
-``connectivityOn`` in CompuCell3D).
+Legacy per-cell API ``setConnectivityStrength(cell, s)``: with the legacy algorithm a cell
+that is neither ``connectivityOn`` nor on by type but has a non-zero strength is subject as
+the *losing* cell, its violations counting ``s`` instead of 1 (CompuCell3D never reads the
+strength of the gaining cell; FastAlgorithm ignores it).
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from cpm.kernels.jit import hot
 
 from cpm.cells import CONN_ON, TYPE, VOLUME
 from cpm.kernels.compose import TermKernel
@@ -42,7 +45,7 @@ NAME = "ConnectivityGlobal"
 _STAMP_MAX = 2 ** 31 - 2
 
 
-@njit(cache=True)
+@hot
 def _next_stamp(P):
     st = P[5]
     s = st[0] + 1
@@ -53,7 +56,7 @@ def _next_stamp(P):
     return s
 
 
-@njit(cache=True)
+@hot
 def bfs_count(start, cell, skip, S, first, mark, queue, stamp):
     """Pixels reached from ``start`` through 1st-order neighbours owned by ``cell`` (never
     entering ``skip``), ``start`` included."""
@@ -83,14 +86,14 @@ def bfs_count(start, cell, skip, S, first, mark, queue, stamp):
     return tail
 
 
-@njit(cache=True)
+@hot
 def _subject(c, ci, by_type):
     if c == 0:
         return False
     return ci[c, CONN_ON] != 0 or by_type[ci[c, TYPE]] != 0.0
 
 
-@njit(cache=True)
+@hot
 def _first_neighbor_of(idx, cell, S, offs):
     field = S[0]
     dims = S[1]
@@ -108,14 +111,14 @@ def _first_neighbor_of(idx, cell, S, offs):
     return -1
 
 
-@njit(cache=True)
+@hot
 def _fragmented(cell, seed, S, P):
     stamp = _next_stamp(P)
     n = bfs_count(seed, cell, -1, S, P[2], P[3], P[4], stamp)
     return n != S[3][cell, VOLUME]
 
 
-@njit(cache=True)
+@hot
 def constraint_legacy(idx, new, old, S, P):
     ci = S[3]
     field = S[0]
@@ -123,6 +126,12 @@ def constraint_legacy(idx, new, old, S, P):
     g = P[1]
     first = P[2]
     sub_old = _subject(old, ci, by_type)
+    pen_old = 1.0
+    if old != 0 and ci[old, CONN_ON] == 0:
+        st = P[7][old]
+        if st != 0.0:
+            sub_old = True
+            pen_old = st
     sub_new = _subject(new, ci, by_type)
     old_frag = False
     new_frag = False
@@ -147,18 +156,18 @@ def constraint_legacy(idx, new, old, S, P):
             pen += 1.0
     if sub_old and not old_frag:
         if new == 0 and _first_neighbor_of(idx, 0, S, first) < 0:
-            pen += 1.0
+            pen += pen_old
         start = _first_neighbor_of(idx, old, S, first)
         n = 0
         if start >= 0:
             stamp = _next_stamp(P)
             n = bfs_count(start, old, idx, S, first, P[3], P[4], stamp)
         if n != ci[old, VOLUME] - 1:
-            pen += 1.0
+            pen += pen_old
     return pen
 
 
-@njit(cache=True)
+@hot
 def local_connected(idx, cell, add_pt, S, first, local):
     """CompuCell3D's ``check_local_connectivity`` (FastAlgorithm)."""
     field = S[0]
@@ -216,7 +225,7 @@ def local_connected(idx, cell, add_pt, S, first, local):
     return tail == n
 
 
-@njit(cache=True)
+@hot
 def constraint_fast(idx, new, old, S, P):
     ci = S[3]
     by_type = P[0]
@@ -232,7 +241,7 @@ def constraint_fast(idx, new, old, S, P):
     return pen
 
 
-@njit(cache=True)
+@hot
 def delta(idx, x, y, z, new, old, S, P):
     return 0.0
 
@@ -263,11 +272,32 @@ class ConnectivityGlobalTerm:
         self.stamp = np.zeros(1, dtype=np.int64)
 
     def kernel(self, sim) -> TermKernel:
-        self.P = (self.by_type, self.g, self.first, self.mark, self.queue, self.stamp, self.local)
+        self.sim = sim
+        self.strength = np.zeros(sim.cells.capacity, dtype=np.float64)
+        self.P = (self.by_type, self.g, self.first, self.mark, self.queue, self.stamp, self.local,
+                  self.strength)
         fn = "constraint_fast" if self.fast else "constraint_legacy"
         return TermKernel(NAME, __name__, "delta", self.P, constraint=fn, in_sum=False,
                           total=None, owner=self)
 
-    # Python side: a subject cell (connectivityOn or by type)
+    def resize(self, sim):
+        if self.strength.shape[0] < sim.cells.capacity:
+            st = np.zeros(sim.cells.capacity, dtype=np.float64)
+            st[: self.strength.shape[0]] = self.strength
+            self.strength = st
+            self.P = self.P[:7] + (st,)
+        return self.P
+
+    # Python side
     def is_subject(self, sim, cell_id: int) -> bool:
+        """connectivityOn or on by type (the legacy strength aside)."""
         return bool(_subject(int(cell_id), sim.cells.ci, self.by_type))
+
+    def setConnectivityStrength(self, cell, strength: float) -> None:
+        c = int(getattr(cell, "id", cell))
+        if c > 0:
+            self.strength[c] = float(strength)
+
+    def getConnectivityStrength(self, cell) -> float:
+        c = int(getattr(cell, "id", cell))
+        return float(self.strength[c]) if c > 0 else 0.0

@@ -26,7 +26,8 @@ tracker.  Its total is Σ_c λ_c·COM_c (exact on NoFlux lattices).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from cpm.kernels.jit import hot
 
 from cpm.cells import LAMBDA_VEC_X, TYPE, VOLUME, XCM
 from cpm.kernels.compose import TermKernel
@@ -56,14 +57,14 @@ def adjacent_offsets(dims, periodic) -> np.ndarray:
     return np.array(offs, dtype=np.int64)
 
 
-@njit(cache=True, inline="always")
+@hot
 def _crem(a, b):
     """C's a % b (truncated toward zero)."""
     r = abs(a) % b
     return -r if a < 0 else r
 
 
-@njit(cache=True, inline="always")
+@hot
 def _fix(d, n):
     if d > 1 or d < -1:
         if d > 0:
@@ -72,7 +73,7 @@ def _fix(d, n):
     return d
 
 
-@njit(cache=True)
+@hot
 def _lambda_of(c, ci, cp, P):
     """(λx, λy, λz, feels) as float32."""
     mode = P[3][0]
@@ -86,7 +87,7 @@ def _lambda_of(c, ci, cp, P):
     return cp[c, LAMBDA_VEC_X], cp[c, LAMBDA_VEC_X + 1], cp[c, LAMBDA_VEC_X + 2], True
 
 
-@njit(cache=True)
+@hot
 def delta_pixel(idx, x, y, z, new, old, S, P):
     field = S[0]
     dims = S[1]
@@ -130,7 +131,7 @@ def delta_pixel(idx, x, y, z, new, old, S, P):
     return e_new - e_old
 
 
-@njit(cache=True)
+@hot
 def _precalc(p, cm, V, inc, n):
     """One axis of CompuCell3D's precalculateCentroid: the numerator after adding (inc = 1) or
     removing (inc = −1) coordinate p."""
@@ -145,7 +146,7 @@ def _precalc(p, cm, V, inc, n):
     return c + s * (V + inc)
 
 
-@njit(cache=True)
+@hot
 def _inv_diff(a, b, n):
     """distanceVectorCoordinatesInvariant(a, b) along one axis, without a boundary strategy."""
     sh = np.float64(np.int16(b - (n // 2)))
@@ -158,7 +159,7 @@ def _inv_diff(a, b, n):
     return a1 - b0
 
 
-@njit(cache=True)
+@hot
 def _com_shift(c, inc, x, y, z, S):
     """(ΔCOMx, ΔCOMy, ΔCOMz) of cell c gaining (inc = 1) or losing (inc = −1) (x, y, z)."""
     ci = S[3]
@@ -182,7 +183,7 @@ def _com_shift(c, inc, x, y, z, S):
     return _inv_diff(ax, bx, dims[0]), _inv_diff(ay, by, dims[1]), _inv_diff(az, bz, dims[2])
 
 
-@njit(cache=True)
+@hot
 def delta_com(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cp = S[5]

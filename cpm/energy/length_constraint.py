@@ -48,7 +48,8 @@ import cmath
 import math
 
 import numpy as np
-from numba import njit
+
+from cpm.kernels.jit import hot
 
 from cpm.cells import (LEN_LAMBDA, LEN_MINOR, LEN_TARGET, SX, SXX, SXY, SXZ, SYZ, TYPE, VOLUME)
 from cpm.kernels.compose import TermKernel
@@ -59,7 +60,7 @@ _PI = math.acos(-1.0)
 
 
 # ------------------------------------------------------------------ shared numerics
-@njit(cache=True)
+@hot
 def length_2d(I1, I2, I12, V, f32):
     """CompuCell3D's 2D length from tensor entries (double, or the ≤4.4.0 float32 casts)."""
     D = (I1 - I2) * (I1 - I2) + 4.0 * I12 * I12
@@ -71,7 +72,7 @@ def length_2d(I1, I2, I12, V, f32):
     return 4.0 * np.sqrt((0.5 * (I1 + I2) + 0.5 * np.sqrt(D)) / V)
 
 
-@njit(cache=True)
+@hot
 def cubic_roots_real(a0, a1, a2, a3):
     """Real parts of the three roots of a0 t³ + a1 t² + a2 t + a3, in the order and with
     the operations of CompuCell3D's Cardano solver (Fisher, Complex Variables)."""
@@ -110,7 +111,7 @@ def cubic_roots_real(a0, a1, a2, a3):
     return out0, out1, out2
 
 
-@njit(cache=True)
+@hot
 def _sort3(a, b, c):
     """std::sort of three doubles (libstdc++ insertion sort, operator<), NaN behaviour included."""
     # insert b
@@ -124,7 +125,7 @@ def _sort3(a, b, c):
     return a, b, c
 
 
-@njit(cache=True)
+@hot
 def axes_3d(Ixx, Iyy, Izz, Ixy, Ixz, Iyz, V):
     """(L_major, L_minor) = 2·(largest, smallest semi-axis) of the equivalent ellipsoid."""
     a1 = Ixx + Iyy + Izz
@@ -138,7 +139,7 @@ def axes_3d(Ixx, Iyy, Izz, Ixy, Ixz, Iyz, V):
     return 2.0 * s2, 2.0 * s0
 
 
-@njit(cache=True)
+@hot
 def _central(V, s1, s2, s11, s22, s12):
     """(Σ(1−m1)², Σ(2−m2)², Σ(1−m1)(2−m2)) from raw sums, V > 0."""
     m1 = s1 / V
@@ -146,7 +147,7 @@ def _central(V, s1, s2, s11, s22, s12):
     return s11 - V * m1 * m1, s22 - V * m2 * m2, s12 - V * m1 * m2
 
 
-@njit(cache=True)
+@hot
 def _cell_params(c, ci, cf, T):
     lam = cf[c, LEN_LAMBDA]
     tgt = cf[c, LEN_TARGET]
@@ -160,7 +161,7 @@ def _cell_params(c, ci, cf, T):
     return lam, tgt, minor
 
 
-@njit(cache=True)
+@hot
 def _side_2d(c, dv, pa, pb, ci, cf, T, a, b, cross, f32):
     """E(after) − E(before) for cell c gaining (dv = +1) or losing (dv = −1) the pixel (pa, pb)."""
     lam, tgt, minor = _cell_params(c, ci, cf, T)
@@ -186,7 +187,7 @@ def _side_2d(c, dv, pa, pb, ci, cf, T, a, b, cross, f32):
     return e1 - e0
 
 
-@njit(cache=True)
+@hot
 def delta_2d(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cf = S[4]
@@ -209,7 +210,7 @@ def delta_2d(idx, x, y, z, new, old, S, P):
 
 
 # ---- ≤ 4.4.0 (float32) path: CompuCell3D's own incremental double tensor and its formulas
-@njit(cache=True)
+@hot
 def track_cc3d_tensor(idx, x, y, z, new, old, S, P):
     """``after`` hook: CompuCell3D's MomentOfInertia watcher, operation for operation, on the
     term's own double tensor ``P[2]`` (iXX, iYY, iZZ, iXY, iXZ, iYZ), from the post-copy volume
@@ -267,7 +268,7 @@ def track_cc3d_tensor(idx, x, y, z, new, old, S, P):
         It[old, 5] = It[old, 5] - Vp * yo * zo + V * yc * zc + py * pz
 
 
-@njit(cache=True)
+@hot
 def _side_2d_cc3d(c, gain, pa, pb, ci, cf, T, It, a, b, cross):
     """CompuCell3D ≤ 4.4.0's changeEnergy_xy/xz/yz for one cell, float32 casts included."""
     lam, tgt, minor = _cell_params(c, ci, cf, T)
@@ -290,6 +291,8 @@ def _side_2d_cc3d(c, gain, pa, pb, ci, cf, T, It, a, b, cross):
         n2 = I2 + V * ca * ca - (V + 1) * (na * na) + pa * pa
         n12 = I12 - V * ca * cb + (V + 1) * na * nb - pa * pb
         L1 = length_2d(n1, n2, n12, Vi + 1, True)
+    elif Vi <= 1:
+        L1 = 0.0                  # CompuCell3D computes 0/0 here and then sets the length to 0
     else:
         fV1 = np.float64(np.float32(Vi) - np.float32(1.0))
         na = (cf[c, a] - pa) / fV1
@@ -297,13 +300,13 @@ def _side_2d_cc3d(c, gain, pa, pb, ci, cf, T, It, a, b, cross):
         n1 = I1 + V * (cb * cb) - (V - 1) * (nb * nb) - pb * pb
         n2 = I2 + V * (ca * ca) - (V - 1) * (na * na) - pa * pa
         n12 = I12 - V * (ca * cb) + (V - 1) * na * nb + pa * pb
-        L1 = 0.0 if Vi <= 1 else length_2d(n1, n2, n12, Vi - 1, True)
+        L1 = length_2d(n1, n2, n12, Vi - 1, True)
     e0 = lam * (L0 - tgt) * (L0 - tgt)
     e1 = lam * (L1 - tgt) * (L1 - tgt)
     return e1 - e0
 
 
-@njit(cache=True)
+@hot
 def delta_2d_cc3d(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cf = S[4]
@@ -325,7 +328,7 @@ def delta_2d_cc3d(idx, x, y, z, new, old, S, P):
     return e
 
 
-@njit(cache=True)
+@hot
 def _tensor3(V, sx, sy, sz, sxx, syy, szz, sxy, sxz, syz):
     cxx, cyy, cxy = _central(V, sx, sy, sxx, syy, sxy)
     mx = sx / V
@@ -337,7 +340,7 @@ def _tensor3(V, sx, sy, sz, sxx, syy, szz, sxy, sxz, syz):
     return cyy + czz, cxx + czz, cxx + cyy, -cxy, -cxz, -cyz
 
 
-@njit(cache=True)
+@hot
 def _side_3d(c, dv, px, py, pz, ci, cf, T):
     lam, tgt, minor = _cell_params(c, ci, cf, T)
     V = np.float64(ci[c, VOLUME])
@@ -367,7 +370,7 @@ def _side_3d(c, dv, px, py, pz, ci, cf, T):
     return e1 - e0
 
 
-@njit(cache=True)
+@hot
 def delta_3d(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cf = S[4]

@@ -221,11 +221,12 @@ def test_connectivity_parser():
 
 
 # ------------------------------------------------------------------ ConnectivityGlobal
-def brute_legacy(sim, tgt, new, old, by_type, no_precheck=False):
+def brute_legacy(sim, tgt, new, old, by_type, no_precheck=False, strength=None):
     dims = sim.lattice.dims
     per = [bool(v) for v in sim.lattice.periodic_arr]
     ci = sim.cells.ci
     t = tuple(int(v) for v in sim.lattice.coords(tgt))
+    strength = strength or {}
 
     def subject(c):
         return c != 0 and (ci[c, CONN_ON] != 0 or by_type.get(int(ci[c, TYPE]), 0.0) != 0.0)
@@ -233,13 +234,17 @@ def brute_legacy(sim, tgt, new, old, by_type, no_precheck=False):
     pen = 0.0
     if subject(new) and (no_precheck or _connected(_pixels(sim, new), dims, per)):
         pen += 0.0 if _connected(_pixels(sim, new) | {t}, dims, per) else 1.0
-    if subject(old) and (no_precheck or _connected(_pixels(sim, old), dims, per)):
+    w = 1.0
+    sub_old = subject(old)
+    if old and ci[old, CONN_ON] == 0 and strength.get(old, 0.0) != 0.0:
+        sub_old, w = True, strength[old]
+    if sub_old and (no_precheck or _connected(_pixels(sim, old), dims, per)):
         grid = sim.lattice.grid
         nbrs = [_step(t, o, dims, per) for o in _first_offsets(dims)]
         if new == 0 and not any(q is not None and int(grid[q]) == 0 for q in nbrs):
-            pen += 1.0
+            pen += w
         rest = _pixels(sim, old) - {t}
-        pen += 0.0 if _connected(rest, dims, per) else 1.0
+        pen += 0.0 if _connected(rest, dims, per) else w
     return pen
 
 
@@ -281,12 +286,12 @@ def brute_fast(sim, tgt, new, old, by_type):
     return pen
 
 
-def _global_sim(dims, bnd, fast, by_type, seed=1, no_precheck=False):
+def _global_sim(dims, bnd, fast, by_type, seed=1, no_precheck=False, sampler="exact"):
     p = PluginSpec("ConnectivityGlobal", ConnectivityGlobalParams(fast=fast, by_type=dict(by_type),
                                                                   do_not_precheck=no_precheck))
     model = make_model(dims, bnd, [volume(target=14.0, lam=1.0), contact(neighbor_order=2), p],
                        neighbor_order=2, temperature=12.0)
-    sim = Simulation(model, sampler="exact", seed=seed)
+    sim = Simulation(model, sampler=sampler, seed=seed)
     fill_random_cells(sim, n_cells=10, seed=seed + 3, block=3)
     return sim
 
@@ -319,9 +324,10 @@ def test_connectivity_global_matches_brute_force(geom, fast):
 
 
 @pytest.mark.parametrize("geom", G, ids=G_IDS)
-@pytest.mark.parametrize("fast", [False, True], ids=["legacy", "fast"])
-def test_connectivity_global_keeps_subject_cells_connected(geom, fast):
-    sim = _global_sim(*geom, fast, {1: 1.0, 2: 0.0}, seed=4)
+@pytest.mark.parametrize("fast,sampler", [(False, "exact"), (True, "exact"), (False, "boundary"),
+                                          (True, "boundary")])
+def test_connectivity_global_keeps_subject_cells_connected(geom, fast, sampler):
+    sim = _global_sim(*geom, fast, {1: 1.0, 2: 0.0}, seed=4, sampler=sampler)
     dims, per = sim.lattice.dims, [bool(v) for v in sim.lattice.periodic_arr]
     ci = sim.cells.ci
     subject = [int(c) for c in sim.cells.alive_ids()
@@ -357,3 +363,27 @@ def test_connectivity_global_parser():
     assert "cannot be used together" in str(errors(model_xml(
         body='<Plugin Name="ConnectivityGlobal"><Penalty Type="Body">1</Penalty>'
              '<ConnectivityOn Type="Wall"/></Plugin>')))
+
+
+def test_connectivity_global_legacy_strength():
+    sim = _global_sim((14, 13, 1), ("NoFlux",) * 3, False, {}, seed=6)
+    term = next(tk.owner for tk in sim.term_kernels if tk.name == "ConnectivityGlobal")
+    ids = [int(c) for c in sim.cells.alive_ids()]
+    strength = {ids[0]: 2.5, ids[1]: 7.0}
+    for c, v in strength.items():
+        term.setConnectivityStrength(c, v)
+    assert term.getConnectivityStrength(ids[1]) == 7.0 and term.getConnectivityStrength(ids[2]) == 0.0
+    sim.cells.ci[ids[1], CONN_ON] = 1                     # connectivityOn wins: counts 1
+    rs = np.random.RandomState(1)
+    seen = set()
+    for tgt, new, old in _copies(sim, rs, 300):
+        got = sim.K.constraint_energy(np.int64(tgt), np.int32(new), np.int32(old), sim.S, sim.TP)
+        assert got == brute_legacy(sim, tgt, new, old, {}, strength={ids[0]: 2.5}), (tgt, new, old)
+        seen.add(got)
+        if got == 0:
+            sim.set_pixels([tgt], new)
+    assert 2.5 in seen
+    # the strength array follows the cell table when it grows
+    for _ in range(80):
+        sim.create_cell(1)
+    assert term.strength.shape[0] == sim.cells.capacity and term.getConnectivityStrength(ids[0]) == 2.5

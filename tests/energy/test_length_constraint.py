@@ -24,11 +24,11 @@ def length_plugin(by_type=None):
     return PluginSpec("LengthConstraint", LengthConstraintParams(by_type=by_type or {}))
 
 
-def _sim(dims, bnd, version, seed=3, n_cells=8, block=3, by_cell=True):
+def _sim(dims, bnd, version, seed=3, n_cells=8, block=3, by_cell=True, sampler="exact"):
     by_type = {1: (7.0, 3.0, 2.0), 2: (4.5, 1.7, 3.0)}
     model = make_model(dims, bnd, [volume(target=12.0, lam=1.0), length_plugin(by_type),
                                    contact(neighbor_order=2)], neighbor_order=2, temperature=6.0)
-    sim = Simulation(model, sampler="exact", seed=seed, cc3d_version=version)
+    sim = Simulation(model, sampler=sampler, seed=seed, cc3d_version=version)
     _fill(sim, n_cells, seed, block)
     lc = next(tk.owner for tk in sim.term_kernels if tk.name == "LengthConstraint")
     if by_cell:
@@ -136,7 +136,8 @@ def test_delta_equals_total_difference(dims, bnd, version):
                                       ((9, 8, 7), ("Periodic", "Periodic", "Periodic"))])
 @pytest.mark.parametrize("version", ["4.8.0", "4.4.0"])
 def test_tracked_sums_and_cc3d_tensor_after_long_runs(dims, bnd, version):
-    sim, lc = _sim(dims, bnd, version, seed=9, n_cells=10, block=3)
+    sim, lc = _sim(dims, bnd, version, seed=9, n_cells=10, block=3,
+                   sampler="boundary" if version == "4.8.0" else "exact")
     for _ in range(40):
         sim.sweep()
     ci = sim.cells.ci
@@ -228,3 +229,25 @@ def test_parser(tmp_path):
                              'TargetLength="20" LambdaLength="5" MinorTargetLength="3"/></Plugin>'))
     assert m.plugin("LengthConstraint").params.by_type[1] == (20.0, 5.0, 3.0)
     assert any("MinorTargetLength has no effect on a 2D lattice" in w for w in m.warnings)
+
+
+@pytest.mark.parametrize("version", ["4.4.0", "4.8.0"])
+def test_vanishing_one_pixel_cell(version):
+    """The old cell's after-length is 0 (CompuCell3D divides 0 by 0 there and then sets 0)."""
+    model = make_model((12, 12, 1), plugins=[length_plugin({1: (6.0, 2.0, 0.0)})], n_types=2)
+    sim = Simulation(model, sampler="exact", seed=1, cc3d_version=version)
+    lc = sim.term_kernels[0].owner
+    c = sim.create_cell(1)
+    tgt = int(sim.lattice.index(4, 4))
+    sim.set_pixels([tgt], c)
+    e0 = lc.total(sim)
+    dE, per = sim.delta_energy(tgt, 0)
+    sim.set_pixels([tgt], 0)
+    assert per[0] == pytest.approx(lc.total(sim) - e0) == 0.0      # L = 0 before and after
+    # a 2-pixel cell losing one: L goes from 4·sqrt(0.25/2)·... to 0
+    d = sim.create_cell(1)
+    sim.set_pixels([tgt, tgt + 1], d)
+    e0 = lc.total(sim)
+    dE, per = sim.delta_energy(tgt, 0)
+    sim.set_pixels([tgt], 0)
+    assert per[0] == pytest.approx(lc.total(sim) - e0, abs=1e-6) and per[0] != 0.0
