@@ -430,7 +430,7 @@ def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, second
     L.append("")
     for row, v, d, vd in details:
         L.append(f"- **{row.label}**, {v}: {vd['D']}; {vd['sigma']}." + (
-            " Likely cause: " + "; ".join(vd["causes"]) + "." if vd["causes"] else ""))
+            (" Note: " if vd["ok"] else " Likely cause: ") + "; ".join(vd["causes"]) + "." if vd["causes"] else ""))
     L.append("")
     L.append("## Trends")
     L.append("")

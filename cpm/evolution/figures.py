@@ -205,6 +205,13 @@ def comparison_figure(path: str, rows: Sequence[dict], title: str = ""):
     marks = {v: m for v, m in zip(versions, ("o", "s", "^", "v"))}
     cols = {v: c for v, c in zip(versions, ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"))}
     for ax, key, pkey, unit in ((axes[0], "D", "D_um", "µm"), (axes[1], "sigma", "sigma_deg", "deg")):
+        shown = set()
+
+        def lab(name):
+            if name in shown:
+                return None
+            shown.add(name)
+            return name
         for i, r in enumerate(rows):
             y = n - 1 - i
             for k, v in enumerate(versions):
@@ -214,20 +221,20 @@ def comparison_figure(path: str, rows: Sequence[dict], title: str = ""):
                 dy = (k - (len(versions) - 1) / 2) * 0.22
                 lo, hi = e[key + "_ci"]
                 ax.plot([lo, hi], [y + dy, y + dy], "-", color=cols[v], lw=1.6)
-                ax.plot(e[key], y + dy, marks[v], color=cols[v], ms=5, label=f"ours, {v}" if i == 0 else None)
+                ax.plot(e[key], y + dy, marks[v], color=cols[v], ms=5, label=lab(f"ours, {v}"))
             p = r.get("paper") or {}
             if p.get(pkey) is not None:
-                ax.plot(p[pkey], y, "k|", ms=14, mew=2.2, label="paper" if i == 0 else None)
+                ax.plot(p[pkey], y, "k|", ms=14, mew=2.2, label=lab("paper"))
             rng = p.get(pkey + "_range")
             if rng:
                 ax.plot(rng, [y, y], "-", color="k", alpha=0.25, lw=7, solid_capstyle="butt",
-                        label="paper (range of trials)" if i == 0 else None)
+                        label=lab("paper: range over its trials"))
             bound_min = p.get("D_um_min") if key == "D" else None
             bound_max = p.get("sigma_deg_max") if key == "sigma" else None
-            for b, s in ((bound_min, "paper: at least"), (bound_max, "paper: at most")):
-                if b is not None and p.get(pkey) is None:
-                    ax.plot(b, y, "k>" if s.endswith("least") else "k<", ms=7,
-                            label=s if i == 0 else None)
+            if bound_min is not None and p.get(pkey) is None:
+                ax.plot(bound_min, y, "k>", ms=7, label=lab("paper: at least"))
+            if bound_max is not None and p.get(pkey) is None:
+                ax.plot(bound_max, y, "k<", ms=7, label=lab("paper: at most"))
         ax.set_xlabel("D (µm)" if key == "D" else "σ (deg; the authors' script: smaller sd of the two branch cuts)")
         ax.grid(True, axis="x", color="0.9")
     axes[0].set_yticks(range(n))
@@ -239,7 +246,7 @@ def comparison_figure(path: str, rows: Sequence[dict], title: str = ""):
             if ll not in labels:
                 handles.append(hh)
                 labels.append(ll)
-    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 5), fontsize=8, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 6), fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout(rect=(0, 0.06, 1, 0.95))

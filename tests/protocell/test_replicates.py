@@ -84,3 +84,17 @@ def test_several_zones_per_lattice_hold_independent_replicates():
         zx, zy = divmod(k, 2)
         assert zx * 100 < p[0] < (zx + 1) * 100 and zy * 100 < p[1] < (zy + 1) * 100
     assert len({tuple(v) for v in ev.vectors.round(9).tolist()}) == 4
+
+
+@pytest.mark.slow
+def test_one_or_four_zones_per_lattice_give_the_same_statistics():
+    """Same genome, K = 16 runs as 16 lattices of one zone and as 4 lattices of four zones:
+    permutation tests on distance, dx and dy find no difference (p > 0.001 each)."""
+    from cpm.evolution import metrics as M
+    kw = dict(runs=16, cycles=2, zone=120, jobs=None)
+    one = evaluate("hand-crafted-right", zones_per_lattice=1, seed=31, **kw)
+    four = evaluate("hand-crafted-right", zones_per_lattice=4, seed=32, **kw)
+    assert len(four.run_results) == 4
+    tests = M.compare_samples(one.vectors, four.vectors, n_perm=4000, seed=1)
+    for name, t in tests.items():
+        assert t["p_value"] > 1e-3, (name, t)

@@ -77,7 +77,7 @@ class _ProtocellSteppable(SteppableBasePy):
 
     def read_params(self):
         p = dict(PARAMETERS)
-        ext = self.external_input
+        ext = getattr(self, "external_input", None)       # CC3DCaller's sim_input
         if isinstance(ext, dict):
             p.update({k: v for k, v in ext.items() if k in PARAMETERS})
         p.update(self._own_params)
