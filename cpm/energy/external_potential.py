@@ -109,6 +109,12 @@ def delta_pixel(idx, x, y, z, new, old, S, P):
         lnx, lny, lnz, use_new = _lambda_of(new, ci, cp, P)
     if old != 0:
         lox, loy, loz, use_old = _lambda_of(old, ci, cp, P)
+    # a zero λ vector contributes exactly 0: skip the neighbour loop (declared-but-zero
+    # potentials, as in the protocell model, then cost almost nothing)
+    use_new = use_new and (lnx != 0 or lny != 0 or lnz != 0)
+    use_old = use_old and (lox != 0 or loy != 0 or loz != 0)
+    if not (use_new or use_old):
+        return 0.0
     e_new = 0.0
     e_old = 0.0
     for k in range(off.shape[0]):
