@@ -36,7 +36,7 @@ import math
 import os
 import sys
 import time
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from typing import Callable, Optional
 
 import numpy as np
@@ -227,12 +227,30 @@ def simulation_fitness(genome: str, seed: int, cfg: dict) -> dict:
             "vectors": np.asarray(ev.vectors).tolist(), "seconds": ev.seconds}
 
 
+def _stub_hang_gate() -> None:
+    """Test hook for kill-and-resume: with CPM_EVOLVE_STUB_HANG_AFTER=N and CPM_EVOLVE_STUB_COUNTER=PATH
+    in the environment, each stub evaluation appends one byte to PATH and every evaluation after the
+    N-th sleeps (up to 120 s), so a test can SIGKILL a run at a known point instead of racing a timer."""
+    n = os.environ.get("CPM_EVOLVE_STUB_HANG_AFTER")
+    path = os.environ.get("CPM_EVOLVE_STUB_COUNTER")
+    if not n or not path:
+        return
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(fd, b".")
+    finally:
+        os.close(fd)
+    if os.path.getsize(path) > int(n):
+        time.sleep(120.0)
+
+
 def stub_fitness(genome: str, seed: int, cfg: dict) -> dict:
     """A cheap deterministic stand-in: per-run vectors whose mean length grows with the number
     of active cells and the early/late balance, plus seed noise (no simulation)."""
     from . import metrics as M
     if cfg.get("stub_delay"):
         time.sleep(cfg["stub_delay"])
+    _stub_hang_gate()
     g = Genome.parse(genome)
     e = sum(1 for c in g.codes if c == 4)
     l_ = sum(1 for c in g.codes if c == 5)
@@ -284,6 +302,16 @@ class InlineExecutor(Executor):
         except BaseException as e:          # pragma: no cover - propagated via result()
             f.set_exception(e)
         return f
+
+
+def max_in_flight(executor: Executor) -> int:
+    """Evaluations submitted ahead of their results: one in this process, two per worker process
+    (workers never idle while a result is recorded), every individual for a dask cluster."""
+    if isinstance(executor, InlineExecutor):
+        return 1
+    if isinstance(executor, ProcessPoolExecutor):
+        return 2 * max(1, executor._max_workers)
+    return 1 << 30
 
 
 def dask_executor(address: str):
@@ -464,19 +492,28 @@ def run(cfg: dict, out: str, *, workers: Optional[int] = None, scheduler: Option
             for i in range(len(pop)):
                 if results[i] is None and (i, seeds[i], pop[i]) in partial:
                     results[i] = partial[(i, seeds[i], pop[i])]
-            pend = {executor.submit(evaluate_one, fit_name, pop[i], seeds[i], cfg): i
-                    for i in range(len(pop)) if results[i] is None}
+            todo = [i for i in range(len(pop)) if results[i] is None]
+            window = max_in_flight(executor)
             with open(os.path.join(out, PARTIAL), "a") as pf:
-                ndone = len(pop) - len(pend)
-                for f in as_completed(pend):
-                    i = pend[f]
-                    results[i] = f.result()
-                    pf.write(json.dumps({"generation": gen, "index": i, "seed": seeds[i], "genome": pop[i],
-                                         "result": results[i]}) + "\n")
-                    pf.flush()
-                    ndone += 1
-                    fs = [r["F"] for r in results if r is not None]
-                    prog.update(gen, n_gen, ndone, len(pop), max(fs), float(np.mean(fs)))
+                ndone = len(pop) - len(todo)
+                pend: dict = {}
+                nxt = 0
+                while nxt < len(todo) or pend:
+                    # keep at most `window` evaluations in flight: a kill loses only those
+                    while nxt < len(todo) and len(pend) < window:
+                        i = todo[nxt]
+                        pend[executor.submit(evaluate_one, fit_name, pop[i], seeds[i], cfg)] = i
+                        nxt += 1
+                    finished, _ = wait(list(pend), return_when=FIRST_COMPLETED)
+                    for f in finished:
+                        i = pend.pop(f)
+                        results[i] = f.result()
+                        pf.write(json.dumps({"generation": gen, "index": i, "seed": seeds[i], "genome": pop[i],
+                                             "result": results[i]}) + "\n")
+                        pf.flush()
+                        ndone += 1
+                        fs = [r["F"] for r in results if r is not None]
+                        prog.update(gen, n_gen, ndone, len(pop), max(fs), float(np.mean(fs)))
             fs = [r["F"] for r in results]
             hist = {"generation": gen, "population": pop, "roles": roles, "seeds": seeds, "results": results}
             state["history"].append(hist)

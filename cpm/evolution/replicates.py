@@ -308,8 +308,7 @@ def run_tasks(tasks: Sequence[RunTask], jobs: Optional[int] = None, executor: Op
     out: list = [None] * len(tasks)
     if executor is None and (jobs <= 1 or len(tasks) == 1):
         for k, t in enumerate(tasks):
-            for v in {t.cc3d_version}:
-                warm_up(v, "exact" if t.count_violations else t.sampler)
+            warm_up(t.cc3d_version, "exact" if t.count_violations else t.sampler)
             out[k] = run_task(t)
             if progress:
                 progress(k + 1, len(tasks))

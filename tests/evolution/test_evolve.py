@@ -148,22 +148,30 @@ def _cpm(args, env=None, **kw):
 
 
 def test_sigkill_and_resume_equals_uninterrupted(tmp_path):
+    """SIGKILL the process group mid-generation at a known point: the stub hangs after the whole
+    first generation plus 5 evaluations of the second (a deterministic gate, not a timer)."""
     full, cut = str(tmp_path / "full"), str(tmp_path / "cut")
     args = ["evolve", CONFIG, "--generations", "4", "--workers", "1", "--quiet"]
     cfg = E.load_config(CONFIG, {"fitness": "stub", "generations": 4})
     E.run(cfg, full, workers=1, progress=False, plots=False)
-    p = _cpm(args + ["--out", cut], env={E.FITNESS_ENV: "stub", "CPM_EVOLVE_STUB_DELAY": "0.02"})
-    ck = os.path.join(cut, E.CHECKPOINT)
+    first = len(E.load_checkpoint(full)["history"][0]["population"])
+    counter = str(tmp_path / "evaluations")
+    p = _cpm(args + ["--out", cut], env={E.FITNESS_ENV: "stub", "CPM_EVOLVE_STUB_COUNTER": counter,
+                                         "CPM_EVOLVE_STUB_HANG_AFTER": str(first + 5)},
+             start_new_session=True)
+    ck, part = os.path.join(cut, E.CHECKPOINT), os.path.join(cut, E.PARTIAL)
     t0 = time.time()
-    while time.time() - t0 < 60:
-        if os.path.exists(ck) and os.path.exists(os.path.join(cut, E.PARTIAL)) \
-                and os.path.getsize(os.path.join(cut, E.PARTIAL)) > 0:
-            break
-        if p.poll() is not None:
-            break
-        time.sleep(0.01)
-    assert p.poll() is None, "the evolution finished before it could be killed: " + p.stderr.read().decode()
-    os.kill(p.pid, signal.SIGKILL)
+    lines = 0
+    while time.time() - t0 < 90 and p.poll() is None:
+        if os.path.exists(ck) and os.path.exists(part):
+            with open(part) as f:
+                lines = sum(1 for ln in f if ln.endswith("\n"))
+            if lines >= 5:
+                break
+        time.sleep(0.02)
+    assert p.poll() is None, "the evolution ended before it could be killed: " + p.stderr.read().decode()
+    assert lines == 5                                         # the gate held the sixth evaluation
+    os.killpg(p.pid, signal.SIGKILL)                          # the run and its worker processes
     p.wait()
     done = E.load_checkpoint(cut)["next_generation"]
     assert 1 <= done < 4                                     # killed after the first checkpoint, before the end
