@@ -328,7 +328,16 @@ def engine(Ls, n_seeds: int, mcs: int) -> list:
 
 
 # ---------------------------------------------------------------------------------- plot
-def plot(est: dict, rank: dict, path: str) -> None:
+def tidy_log_axes(ax, y=True):
+    """Plain-number major labels, no minor labels (log axes)."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+    fmt = FuncFormatter(lambda v, _: f"{v:g}")
+    for axis in ([ax.xaxis, ax.yaxis] if y else [ax.xaxis]):
+        axis.set_major_formatter(fmt)
+        axis.set_minor_formatter(NullFormatter())
+
+
+def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -350,6 +359,7 @@ def plot(est: dict, rank: dict, path: str) -> None:
             ax.plot([r["cpu_s"] for r in fr], [max(r[f"rmse_{m}"], 1e-3) for r in fr], "k--", lw=1,
                     label="Pareto front")
             ax.set_xscale("log"); ax.set_yscale("log")
+            tidy_log_axes(ax)
             ax.set_xlabel("CPU seconds per estimate (K·t·s per cycle)"); ax.set_ylabel(label)
             ax.set_title(f"{g}: {label.split(' (')[0]}", fontsize=10)
             ax.grid(True, which="both", alpha=0.3)
@@ -367,20 +377,107 @@ def plot(est: dict, rank: dict, path: str) -> None:
         for r in rows:
             ax.scatter(r["cpu_s_per_generation"], r[key], marker=markers.get(r["K"], "o"),
                        color=cmap(ts.index(r["t"])), s=40)
-        ax.set_xscale("log"); ax.set_xlabel("CPU seconds per generation of 32 genomes"); ax.set_ylabel(label)
+        fr = sorted([r for r in rows if r.get("pareto")], key=lambda r: r["cpu_s_per_generation"])
+        ax.plot([r["cpu_s_per_generation"] for r in fr], [r[key] for r in fr], "k--", lw=1)
+        ax.set_xscale("log"); tidy_log_axes(ax, y=False)
+        ax.set_xlabel("CPU seconds per generation of 32 genomes"); ax.set_ylabel(label)
         ax.set_title(f"ranking of {len(rank['genomes'])} genomes", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         h = [plt.Line2D([], [], marker=markers[k], ls="", color="gray", label=f"K = {k}")
              for k in sorted({r["K"] for r in rows})]
         h += [plt.Line2D([], [], marker="o", ls="", color=cmap(i), label=f"t = {t}") for i, t in enumerate(ts)]
+        h += [plt.Line2D([], [], ls="--", color="k", label="Pareto front (ρ)")]
         ax.legend(handles=h, fontsize=7)
-    for ax in axes[-1, 2:]:
+    ax = axes[-1, 2]
+    if engine_rows:
+        Ls = [r["L"] for r in engine_rows]
+        for s, mk in (("boundary", "o-"), ("exact", "s-")):
+            ax.plot(Ls, [r[f"{s}_cpu_ms_per_mcs"] for r in engine_rows], mk, label=s)
+        ax.set_xscale("log"); ax.set_yscale("log"); tidy_log_axes(ax)
+        ax.set_xlabel("lattice side L (100 cells fixed)"); ax.set_ylabel("CPU ms per MCS")
+        ax.set_title("engine: samplers vs lattice size", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3); ax.legend(fontsize=8)
+    else:
         ax.axis("off")
+    axes[-1, 3].axis("off")
     fig.tight_layout()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
+
+
+# ---------------------------------------------------------------------------------- report
+def fmt(x, d=3):
+    return "—" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{d}g}"
+
+
+def report(out: dict) -> str:
+    """Markdown tables of a results JSON (what docs/accuracy-vs-time.md shows)."""
+    L = []
+    names = {"D_per_cycle": "D/t", "F": "F", "sigma_circ": "σ circ", "sigma_plain": "σ plain"}
+    for g, e in out.get("estimates", {}).items():
+        p, r, se = e["pool"], e["reference"], e["reference_se"]
+        L.append(f"**{g}** (`{p['genome']}`): pool N = {p['N']} runs at T = {p['T']}, master seed {p['seed']}; "
+                 f"{p['cpu_per_cycle']:.3f} CPU s per cycle per run. Reference (all {p['N']} runs, t = {p['T']}; "
+                 f"± bootstrap standard error): D/T = {r['D_per_cycle']:.3f} ± {se['D_per_cycle']:.3f} µm/cycle, "
+                 f"F = {r['F']:.3f} ± {se['F']:.3f} µm/cycle, σ circ = {r['sigma_circ']:.2f} ± {se['sigma_circ']:.2f}°, "
+                 f"σ plain = {r['sigma_plain']:.2f} ± {se['sigma_plain']:.2f}°.\n")
+        L.append("| K | t | CPU s | RMSE D/t (µm/cycle) | RMSE F (µm/cycle) | RMSE σ circ (°) | RMSE σ plain (°) "
+                 "| bias D/t | bias σ circ | Pareto front |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|")
+        for row in e["rows"]:
+            fr = ", ".join(names[m] for m in row.get("pareto", []))
+            mark = lambda m, v: f"**{v}**" if m in row.get("pareto", []) else v
+            L.append(f"| {row['K']} | {row['t']} | {row['cpu_s']:.3g} | {mark('D_per_cycle', fmt(row['rmse_D_per_cycle']))} "
+                     f"| {mark('F', fmt(row['rmse_F']))} | {mark('sigma_circ', fmt(row['rmse_sigma_circ']))} "
+                     f"| {mark('sigma_plain', fmt(row['rmse_sigma_plain']))} | {row['bias_D_per_cycle']:+.3f} "
+                     f"| {row['bias_sigma_circ']:+.2f} | {fr} |")
+        L.append("")
+    for key, label in (("sampler", "sampler"), ("version", "semantics")):
+        c = out.get(key)
+        if not c:
+            continue
+        pb = c.get("exact_pool") or c.get("pool_48")
+        ratio = c.get("cost_ratio_exact_over_boundary") or c.get("cost_ratio_48_over_424")
+        na = c.get("boundary_pool_N") or c.get("pool_424_N")
+        L.append(f"**{label}**: {c['genome']}, window t = {c['t']} cycles; a = {c['a']} (N = {na}), "
+                 f"b = {c['b']} (N = {pb['N']} runs at T = {pb['T']}, master seed {pb['seed']}, "
+                 f"{pb['cpu_per_cycle']:.3f} CPU s per cycle per run; cost ratio b/a = {ratio:.2f}).\n")
+        L.append("| quantity | a | b | a − b | SE of the difference | z |")
+        L.append("|---|---|---|---|---|---|")
+        for m, v in c["comparison"].items():
+            L.append(f"| {m} | {v['a']:.3f} | {v['b']:.3f} | {v['diff']:+.3f} | {v['se']:.3f} | {v['z']:+.2f} |")
+        L.append("")
+    rk = out.get("ranking")
+    if rk:
+        L.append("| genome | code | seed | F reference (µm/cycle) | SE |")
+        L.append("|---|---|---|---|---|")
+        for g in sorted(rk["genomes"], key=lambda g: -g["F_ref"]):
+            L.append(f"| {g['name']} | `{g['genome']}` | {g['seed']} | {g['F_ref']:.3f} | {g['F_ref_se']:.3f} |")
+        L.append(f"\nSplit-half reproducibility of the reference ranking (two disjoint halves of each pool): "
+                 f"Spearman ρ = {rk['reference_split_half_spearman_mean']:.2f} ± "
+                 f"{rk['reference_split_half_spearman_sd']:.2f}; mean CPU s per cycle per run "
+                 f"{rk['cpu_per_cycle_mean']:.3f}.\n")
+        L.append("| K | t | CPU s per generation (32 genomes) | Spearman ρ (mean ± sd) | top-6 overlap (mean ± sd) | front |")
+        L.append("|---|---|---|---|---|---|")
+        for r in rk["rows"]:
+            L.append(f"| {r['K']} | {r['t']} | {r['cpu_s_per_generation']:.0f} | {r['spearman_mean']:.2f} ± "
+                     f"{r['spearman_sd']:.2f} | {r['top6_overlap_mean']:.2f} ± {r['top6_overlap_sd']:.2f} "
+                     f"| {'yes' if r.get('pareto') else ''} |")
+        L.append("")
+    en = out.get("engine")
+    if en:
+        L.append("| L | boundary CPU ms/MCS | exact CPU ms/MCS | exact / boundary | boundary length b / e (z) "
+                 "| accepted per MCS b / e (z) | volume sd b / e (z) |")
+        L.append("|---|---|---|---|---|---|---|")
+        for r in en:
+            cell = lambda o, d: f"{r[o]['boundary_mean']:.{d}f} / {r[o]['exact_mean']:.{d}f} ({r[o]['z']:+.2f})"
+            L.append(f"| {r['L']} | {r['boundary_cpu_ms_per_mcs']:.3f} | {r['exact_cpu_ms_per_mcs']:.2f} "
+                     f"| {r['cost_ratio_exact_over_boundary']:.1f} | {cell('boundary_length', 0)} "
+                     f"| {cell('accepted_per_mcs', 1)} | {cell('volume_sd', 2)} |")
+        L.append("")
+    return "\n".join(L)
 
 # ---------------------------------------------------------------------------------- main
 def git_state() -> dict:
@@ -404,8 +501,19 @@ def main(argv=None):
     ap.add_argument("--plot", default=None, help="PNG path (default: docs/figures/accuracy_vs_time.png, "
                                                  "out/bench/accuracy_vs_time_quick.png with --quick)")
     ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,ranking")
+    ap.add_argument("--report", action="store_true",
+                    help="only print the markdown tables of --json and redraw the plot (no simulation)")
     a = ap.parse_args(argv)
     warnings.simplefilter("ignore")
+    if a.report:
+        out = json.loads(Path(a.json).read_text())
+        print(report(out))
+        png = a.plot or str(ROOT / ("out/bench/accuracy_vs_time_quick.png" if out["mode"] == "quick"
+                                    else "docs/figures/accuracy_vs_time.png"))
+        if out.get("estimates") and out.get("ranking"):
+            plot(out["estimates"], out["ranking"], png, out.get("engine"))
+            print(f"plot: {png}")
+        return 0
     mode = "quick" if a.quick else "full"
     C = CONFIG[mode]
     skip = set(filter(None, a.skip.split(",")))
@@ -479,10 +587,11 @@ def main(argv=None):
     out["cpu_seconds_this_process"] = time.process_time() - c_start
     write_json(a.json, out)
     log(f"wrote {a.json}")
+    print(report(out), flush=True)
     if est and "ranking" in out:
         png = a.plot or str(ROOT / ("out/bench/accuracy_vs_time_quick.png" if a.quick
                                     else "docs/figures/accuracy_vs_time.png"))
-        plot(est, out["ranking"], png)
+        plot(est, out["ranking"], png, out.get("engine"))
         log(f"wrote {png}")
     return 0
 
