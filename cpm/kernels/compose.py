@@ -295,7 +295,7 @@ def _fingerprint(terms: list[TermKernel]) -> str:
     h = hashlib.sha256()
     h.update(os.environ.get("CPM_INLINE", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
-            "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose"}
+            "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose", "cpm.kernels.rawarray"}
     deps |= {t.module for t in terms}
     for d in sorted(deps):
         h.update(d.encode())

@@ -8,17 +8,19 @@ off by default.
 every call site multiplied compile times: FPP took minutes).
 ``kernel``: entry points called from Python.
 
-``unmanaged(a)``: a view of array ``a`` without a numba reference-counted meminfo.
-Every array numba extracts from a tuple or passes across a call costs an atomic
-incref/decref pair; the state tuple holds a dozen arrays and each energy term reads
-several, so in the Metropolis loop the reference counting cost more than the physics
-(peer scene: about half the time).  The kernel entry points wrap every state array in
-an unmanaged view once per call; the caller (Python) keeps the real arrays alive for
-the duration of the call, and kernels never reallocate them.
+``unmanaged(a)``: a view of array ``a`` that numba never reference-counts
+(``cpm.kernels.rawarray.RawArray``: data pointer and shape only).  numba increfs and
+decrefs every array a function receives or takes out of a tuple, as real calls, even for a
+NULL meminfo; the state tuple holds seventeen arrays and each energy term reads several, so
+in the Metropolis loop the reference counting and the by-value array structs cost more than
+the physics (a call taking the state tuple: 79 ns with unmanaged numpy views, 6.7 ns with
+raw views).  The kernel entry points wrap every state array once per call; the caller
+(Python) keeps the real arrays alive for the duration of the call, and kernels never
+reallocate them.
 """
-from numba import njit, types
-from numba.extending import intrinsic
-import numba
+from numba import njit
+
+from cpm.kernels.rawarray import raw_view
 
 OPTIONS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
@@ -30,17 +32,7 @@ term = njit(**OPTIONS)
 kernel = njit(**OPTIONS)
 
 
-@intrinsic
-def _address_as_pointer(typingctx, address, dtype):
-    """uintp address → CPointer(dtype) (no ownership)."""
-    ptr = types.CPointer(dtype.dtype)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(ptr))
-    return ptr(address, dtype), codegen
-
-
 @njit(**OPTIONS)
 def unmanaged(a):
-    """View of C-contiguous array ``a`` that numba does not reference-count."""
-    return numba.carray(_address_as_pointer(a.ctypes.data, a.dtype), a.shape)
+    """Raw view of C-contiguous array ``a`` (no reference counting; see the module doc)."""
+    return raw_view(a)
