@@ -473,9 +473,11 @@ def _try_junction(P, S, x, y, z, new, kind):
                 tc = ci[c, TYPE]
                 if tabi[kind, tn, tc, T_LISTED] != 0:
                     n = tabi[kind, tn, tc, T_N]
-                    if (_count_to_type(li, head, ci, kind, c, tn) < n
-                            and _count_to_type(li, head, ci, kind, new, tc) < n
-                            and _find(li, head, cnt, kind, new, c) < 0):
+                    # an existing link (the common case: neighbours are linked) first:
+                    # one short list walk instead of three; the conditions have no side effects
+                    if (_find(li, head, cnt, kind, new, c) < 0
+                            and _count_to_type(li, head, ci, kind, c, tn) < n
+                            and _count_to_type(li, head, ci, kind, new, tc) < n):
                         last_ok = True
         if last_ok:
             if not shuffle:
