@@ -322,7 +322,7 @@ def dask_executor(address: str):
         raise ConfigError("--scheduler needs dask.distributed, which is not installed: "
                           "pip install 'cpm[dask]' (or pip install 'dask[distributed]')") from None
     if address == "local":
-        client = Client(LocalCluster(n_workers=2, threads_per_worker=1, processes=True))
+        client = Client(LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None))
     else:
         client = Client(address)
     return client.get_executor(), client

@@ -125,6 +125,17 @@ def test_same_result_with_dask(tmp_path):
     assert _csv(tmp_path / "a") == _csv(tmp_path / "d")
 
 
+def test_real_simulation_same_with_dask(tmp_path):
+    """The simulation fitness through dask workers (pickled task, kernels loaded in the workers)
+    equals the in-process evaluation: population 4, T = 1, K = 1."""
+    pytest.importorskip("dask.distributed")
+    cfg = E.load_config(CONFIG, {"fitness": "simulation", "population": 4, "generations": 1, "runs": 1,
+                                 "cycles": 1})
+    E.run(cfg, str(tmp_path / "a"), workers=1, progress=False, plots=False)
+    E.run(cfg, str(tmp_path / "d"), scheduler="local", progress=False, plots=False)
+    assert _csv(tmp_path / "a") == _csv(tmp_path / "d")
+
+
 def test_keep_survivor_fitness(tmp_path):
     cfg = stub_cfg(survivor_fitness="keep")
     ck = E.run(cfg, str(tmp_path / "k"), workers=1, progress=False, plots=False)
