@@ -276,6 +276,8 @@ class Simulation:
         """ΔE of copying cell ``new`` onto flat site ``tgt`` (not applied) and per-term shares."""
         old = int(self.lattice.field[tgt])
         out = np.zeros_like(self.term_out)
+        for t in self._before_sweep:          # parameters may have changed since the last sweep
+            t.before_sweep(self)
         dE, T, P = self.K.evaluate(np.int64(tgt), np.int32(new), np.int32(old), self.S, self.TP, self.A, out)
         return dE, out[: len(self.term_kernels)]
 

@@ -232,11 +232,27 @@ class ExternalPotentialTerm:
         self.offsets = adjacent_offsets(dims, periodic)
 
     def kernel(self, sim) -> TermKernel:
-        self.P = (self.glob, self.by_type, self.feels, np.array([self.mode], dtype=np.int64), self.offsets)
+        # P[5]: 1 while any cell can feel a non-zero λ (kernel gate; refreshed every sweep)
+        self.active = np.ones(1, dtype=np.int64)
+        self.P = (self.glob, self.by_type, self.feels, np.array([self.mode], dtype=np.int64), self.offsets,
+                  self.active)
         if self.com_based:
             return TermKernel(self.column, __name__, "delta_com", self.P, trackers=frozenset({"com"}),
-                              total=self.total_com, owner=self)
-        return TermKernel(self.column, __name__, "delta_pixel", self.P, total=None, owner=self)
+                              total=self.total_com, owner=self, gate=5)
+        return TermKernel(self.column, __name__, "delta_pixel", self.P, total=None, owner=self, gate=5)
+
+    def any_nonzero(self, sim) -> bool:
+        """Whether some cell feels a non-zero λ now (NaN counts as non-zero)."""
+        if self.mode == GLOBAL:
+            return bool(np.any(self.glob != 0))
+        if self.mode == BY_TYPE:
+            return bool(np.any((self.by_type != 0).any(axis=1) & (self.feels != 0)))
+        cp = sim.cells.cp
+        return bool(np.any(cp[:, LAMBDA_VEC_X:LAMBDA_VEC_X + 3] != 0))
+
+    def before_sweep(self, sim):
+        """λ changes only between sweeps (steppables, Python): a zero potential is skipped."""
+        self.active[0] = 1 if self.any_nonzero(sim) else 0
 
     def cell_lambda(self, sim, c) -> np.ndarray:
         ci, cp = sim.cells.ci, sim.cells.cp

@@ -54,6 +54,10 @@ class TermKernel:
     constraint  optional njit ``f(idx, new, old, S, P) -> float``: 0.0 allows the copy,
                 anything else vetoes it (ConnectivityGlobal); such a term's ``delta``
                 is not summed into ΔE (``in_sum`` False)
+    gate        optional index into ``params`` of an int64[1] array: while it holds 0 the
+                kernel skips the term's ``delta`` (its share is exactly 0) without calling
+                it; the owner keeps it current in ``before_sweep`` (a declared term whose
+                parameters are all zero then costs one load and a branch per attempt)
     trackers    trackers the term reads: "surface", "com", "inertia"
     total       plain-numpy ``f(sim) -> float`` total energy (tests: ΔE = E_after − E_before)
     """
@@ -63,6 +67,7 @@ class TermKernel:
     params: tuple
     after: Optional[str] = None
     constraint: Optional[str] = None
+    gate: Optional[int] = None
     trackers: frozenset = frozenset()
     total: Optional[Callable] = None
     owner: Any = None            # the Python-side term object (for refresh / plugin API)
@@ -70,7 +75,7 @@ class TermKernel:
 
     @property
     def key(self) -> str:
-        return f"{self.module}.{self.delta}|{self.after}|{self.constraint}"
+        return f"{self.module}.{self.delta}|{self.after}|{self.constraint}|{self.gate}"
 
 
 @dataclass(frozen=True)
@@ -128,8 +133,13 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
         if not t.in_sum:
             body.append(f"    out[{i}] = 0.0")
             continue
-        body += [f"    d{i} = term{i}_delta(idx, x, y, z, new, old, S, TP[{i}])",
-                 f"    out[{i}] = d{i}", f"    e += d{i}"]
+        call = f"term{i}_delta(idx, x, y, z, new, old, S, TP[{i}])"
+        if t.gate is not None:
+            body += [f"    if TP[{i}][{t.gate}][0] != 0:", f"        d{i} = {call}",
+                     "    else:", f"        d{i} = 0.0"]
+        else:
+            body += [f"    d{i} = {call}"]
+        body += [f"    out[{i}] = d{i}", f"    e += d{i}"]
     body.append("    return e")
     lines += body + [""]
 

@@ -231,3 +231,28 @@ def test_parser_modes_and_algorithm():
     assert (p.mode, p.by_type) == ("by_type", {1: (-10.0, 0.0, 0.0)})
     m = parse(model_xml(body='<Plugin Name="ExternalPotential"/>'))
     assert "CenterOfMass" in m.implicit
+
+
+@pytest.mark.parametrize("algorithm", ["PixelBased", "CenterOfMassBased"])
+def test_zero_potential_is_gated_and_wakes_when_a_lambda_is_set(algorithm):
+    """An all-zero per-cell λ closes the kernel gate (the term is skipped, its share exactly 0,
+    the run identical to one without the gate); setting one cell's λ between sweeps reopens it
+    before the next evaluation."""
+    sim, term = _sim((14, 13, 1), ("NoFlux", "NoFlux", "NoFlux"), "by_cell", algorithm)
+    sim.cells.cp[:, LAMBDA_VEC_X:LAMBDA_VEC_X + 3] = 0.0
+    sim.sweep()
+    assert term.active[0] == 0
+    col = [tk.name for tk in sim.term_kernels].index("ExternalPotential")
+    c = int(sim.cells.alive_ids()[0])
+    sites = np.nonzero(sim.lattice.field == c)[0]
+    # a site next to cell c that c could take
+    nx = sim.lattice.dims[0]
+    tgt = next(int(s + d) for s in sites for d in (1, -1, nx, -nx)
+               if 0 <= s + d < sim.lattice.n_sites and sim.lattice.field[s + d] != c)
+    _, shares = sim.delta_energy(tgt, c)
+    assert shares[col] == 0.0
+    sim.cells.cp[c, LAMBDA_VEC_X] = -2.5                     # a steppable's write
+    dE, shares = sim.delta_energy(tgt, c)
+    assert term.active[0] == 1 and shares[col] != 0.0
+    sim.sweep()
+    assert term.active[0] == 1
