@@ -46,9 +46,9 @@ CONFIG = {
     "full": dict(
         est_genomes=[("hand-crafted-right", 1001), ("evolved-1", 1002)], est_N=32, est_T=50,
         est_K=[1, 2, 4, 10], est_t=[2, 5, 10, 20, 50], draws=4000,
-        exact_N=16, exact_T=5, v48_N=32, v48_T=10,
+        exact_N=24, exact_T=5, v48_N=32, v48_T=10,
         rank_random=5, rank_N=16, rank_T=20, rank_K=[1, 2, 4, 8], rank_t=[2, 5, 10, 20], rank_draws=2000,
-        engine_L=[200, 400, 800], engine_seeds=8, engine_mcs=300),
+        engine_L=[200, 400, 800], engine_seeds=24, engine_mcs=300),
     "quick": dict(
         est_genomes=[("hand-crafted-right", 1001)], est_N=8, est_T=10,
         est_K=[1, 2, 4], est_t=[2, 5, 10], draws=500,
@@ -224,6 +224,15 @@ def spearman(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (ra @ rb) / np.sqrt((ra ** 2).sum(axis=1) * (rb ** 2).sum())
 
 
+def spearman_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Spearman correlation of each row of a (B, G) with the same row of b (B, G)."""
+    from scipy.stats import rankdata
+    ra, rb = rankdata(a, axis=1), rankdata(b, axis=1)
+    ra = ra - ra.mean(axis=1, keepdims=True)
+    rb = rb - rb.mean(axis=1, keepdims=True)
+    return (ra * rb).sum(axis=1) / np.sqrt((ra ** 2).sum(axis=1) * (rb ** 2).sum(axis=1))
+
+
 def ranking(pools: list, Ks, ts, draws: int, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     T = pools[0]["T"]
@@ -247,16 +256,25 @@ def ranking(pools: list, Ks, ts, draws: int, seed: int) -> dict:
     for t in ts:
         for K in Ks:
             est = np.empty((draws, G))
+            held = np.empty((draws, G))          # reference from the N − K runs not in the subset
             for gi, p in enumerate(pools):
-                vt = window(p["tracks"], t)
-                idx = draw_subsets(rng, N, K, draws)
-                est[:, gi] = fast_stats(vt[idx], t)["F"]
+                vt, vT = window(p["tracks"], t), window(p["tracks"], T)
+                perm = np.argsort(rng.random((draws, N)), axis=1)   # same draws as draw_subsets
+                est[:, gi] = fast_stats(vt[perm[:, :K]], t)["F"]
+                held[:, gi] = fast_stats(vT[perm[:, K:]], T)["F"] if K < N else np.nan
             rho = spearman(est, ref)
             top = np.argsort(-est, axis=1)[:, :TOP]
             overlap = np.array([len(top_ref.intersection(r)) / TOP for r in top])
-            rows.append({"K": K, "t": t, "spearman_mean": float(rho.mean()), "spearman_sd": float(rho.std()),
-                         "top6_overlap_mean": float(overlap.mean()), "top6_overlap_sd": float(overlap.std()),
-                         "cpu_s_per_generation": GENERATION * K * t * c_cycle})
+            row = {"K": K, "t": t, "spearman_mean": float(rho.mean()), "spearman_sd": float(rho.std()),
+                   "top6_overlap_mean": float(overlap.mean()), "top6_overlap_sd": float(overlap.std()),
+                   "cpu_s_per_generation": GENERATION * K * t * c_cycle}
+            if K < N:                            # no shared runs with the reference (it has N − K runs)
+                rho_h = spearman_rows(est, held)
+                top_h = np.argsort(-held, axis=1)[:, :TOP]
+                ov_h = np.array([len(set(a).intersection(b)) / TOP for a, b in zip(top, top_h)])
+                row |= {"heldout_spearman_mean": float(rho_h.mean()), "heldout_spearman_sd": float(rho_h.std()),
+                        "heldout_top6_overlap_mean": float(ov_h.mean()), "heldout_reference_runs": N - K}
+            rows.append(row)
     for i in pareto([(r["cpu_s_per_generation"], -r["spearman_mean"]) for r in rows]):
         rows[i]["pareto"] = True
     return {"genomes": [{"name": p["name"], "genome": p["genome"], "seed": p["seed"], "F_ref": float(ref[i]),
@@ -266,7 +284,9 @@ def ranking(pools: list, Ks, ts, draws: int, seed: int) -> dict:
             "reference_split_half_spearman_mean": float(np.mean(halves)),
             "reference_split_half_spearman_sd": float(np.std(halves)),
             "note": f"subsets of {N} runs are compared with the ranking from the same {N} runs, so large K overlap "
-                    f"the reference (K = {max(Ks)} of {N} is optimistic); split-half row: two disjoint {h}-run halves"}
+                    f"the reference (K = {max(Ks)} of {N} is optimistic); heldout_*: against the F ranking "
+                    f"(at T) of the N - K runs not in the subset (independent, but a noisier reference); "
+                    f"split-half row: two disjoint {h}-run halves"}
 
 
 # ---------------------------------------------------------------------------------- part 3
@@ -459,12 +479,14 @@ def report(out: dict) -> str:
                  f"Spearman ρ = {rk['reference_split_half_spearman_mean']:.2f} ± "
                  f"{rk['reference_split_half_spearman_sd']:.2f}; mean CPU s per cycle per run "
                  f"{rk['cpu_per_cycle_mean']:.3f}.\n")
-        L.append("| K | t | CPU s per generation (32 genomes) | Spearman ρ (mean ± sd) | top-6 overlap (mean ± sd) | front |")
-        L.append("|---|---|---|---|---|---|")
+        L.append("| K | t | CPU s per generation (32 genomes) | Spearman ρ (mean ± sd) | top-6 overlap (mean ± sd) "
+                 "| front | ρ vs held-out runs | top-6 vs held-out | held-out runs |")
+        L.append("|---|---|---|---|---|---|---|---|---|")
         for r in rk["rows"]:
             L.append(f"| {r['K']} | {r['t']} | {r['cpu_s_per_generation']:.0f} | {r['spearman_mean']:.2f} ± "
                      f"{r['spearman_sd']:.2f} | {r['top6_overlap_mean']:.2f} ± {r['top6_overlap_sd']:.2f} "
-                     f"| {'yes' if r.get('pareto') else ''} |")
+                     f"| {'yes' if r.get('pareto') else ''} | {fmt(r.get('heldout_spearman_mean'), 2)} "
+                     f"| {fmt(r.get('heldout_top6_overlap_mean'), 2)} | {r.get('heldout_reference_runs', '—')} |")
         L.append("")
     en = out.get("engine")
     if en:
