@@ -9,11 +9,26 @@ def add_arguments(p):
     p.add_argument("--cc3d-version", help="CompuCell3D semantics to check against")
 
 
+def _load(path: str, cc3d_version):
+    """The model as `cpm run` would build it: a project whose main script does more than call
+    CompuCellSetup.run() (it may build the XML in Python) is exec'd up to that call, nothing runs."""
+    import os
+    from cpm import api
+    if path.lower().endswith(".cc3d"):
+        from cc3dml.project import load_project
+        proj = load_project(path)
+        if proj.python_script and os.path.isfile(proj.python_script) \
+                and not api.script_only_runs(proj.python_script):
+            from steppables.project import load_project_model
+            return load_project_model(path, cc3d_version)
+    return api.load_model(path, cc3d_version)
+
+
 def main(args) -> int:
     from cc3dml.errors import ModelErrors
     from cpm import api
     try:
-        model = api.load_model(args.model, args.cc3d_version)
+        model = _load(args.model, args.cc3d_version)
     except ModelErrors as e:
         print(e.render(), file=sys.stderr)
         return 1

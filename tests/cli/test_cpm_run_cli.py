@@ -55,3 +55,21 @@ def test_malformed_xml_reports_line(tmp_path):
     p = cpm("validate", bad)
     assert p.returncode == 1 and "Traceback" not in p.stderr
     assert f"{bad}:3" in p.stderr
+
+
+def test_validate_project_whose_xml_is_built_in_python(tmp_path):
+    """The main script is exec'd up to CompuCellSetup.run() (nothing runs); its XML is checked."""
+    import shutil
+    proj = ROOT / "models" / "cellsort_python"
+    p = cpm("validate", proj / "cellsort_python.cc3d")
+    assert p.returncode == 0, p.stderr
+    assert "lattice 80x80x1" in p.stdout and "Contact" in p.stdout
+    bad = tmp_path / "proj"
+    shutil.copytree(proj, bad)
+    script = bad / "Simulation" / "cellsort_python.py"
+    text = script.read_text()
+    assert '"Dimensions", {"x": 80' in text
+    script.write_text(text.replace('"Dimensions", {"x": 80', '"Dimensions", {"x": -80'))
+    p = cpm("validate", bad / "cellsort_python.cc3d")
+    assert p.returncode == 1 and "Traceback" not in p.stderr
+    assert "Dimensions" in p.stderr
