@@ -138,10 +138,13 @@ def _load_project_model(path: str, cc3d_version: Optional[str], xml: Any,
         diag.raise_if_errors(source=path)
     assert project is not None
     if xml is not None:
+        # XML built by the project's Python script: errors name that script (no line: the
+        # elements were made in Python)
+        src = project.python_script
         if isinstance(xml, (str, bytes)):
-            return parse_xml_string(xml, project.folder, None, cc3d_version=cc3d_version, project=project,
+            return parse_xml_string(xml, project.folder, src, cc3d_version=cc3d_version, project=project,
                                     allow_not_implemented=allow_not_implemented)
-        return parse_element(xml, project.folder, None, cc3d_version=cc3d_version, project=project,
+        return parse_element(xml, project.folder, src, cc3d_version=cc3d_version, project=project,
                              allow_not_implemented=allow_not_implemented)
     if project.xml_script is None:
         raise ModelErrors([ModelError(path, None, "/Simulation",

@@ -72,4 +72,4 @@ def test_validate_project_whose_xml_is_built_in_python(tmp_path):
     script.write_text(text.replace('"Dimensions", {"x": 80', '"Dimensions", {"x": -80'))
     p = cpm("validate", bad / "cellsort_python.cc3d")
     assert p.returncode == 1 and "Traceback" not in p.stderr
-    assert "Dimensions" in p.stderr
+    assert "Dimensions" in p.stderr and f"{script}:" in p.stderr       # the script that built the XML

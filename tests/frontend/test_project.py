@@ -91,7 +91,7 @@ def test_project_without_xml_script(tmp_path):
     m = load_model(p, xml=root)
     assert m.cc3d_version == "4.8.0" and m.potts.steps == 5
     assert m.initializers[0].path == str(tmp_path / "Simulation" / "cells.piff")
-    assert m.source_file is None
+    assert m.source_file == proj.python_script          # errors name the script that built the XML
 
 
 def test_project_errors(tmp_path):
