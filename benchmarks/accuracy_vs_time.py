@@ -406,7 +406,7 @@ def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
         h = [plt.Line2D([], [], marker=markers[k], ls="", color="gray", label=f"K = {k}")
              for k in sorted({r["K"] for r in rows})]
         h += [plt.Line2D([], [], marker="o", ls="", color=cmap(i), label=f"t = {t}") for i, t in enumerate(ts)]
-        h += [plt.Line2D([], [], ls="--", color="k", label="Pareto front (ρ)")]
+        h += [plt.Line2D([], [], ls="--", color="k", label="Pareto front (by ρ)")]
         ax.legend(handles=h, fontsize=7)
     ax = axes[-1, 2]
     if engine_rows:
@@ -414,6 +414,7 @@ def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
         for s, mk in (("boundary", "o-"), ("exact", "s-")):
             ax.plot(Ls, [r[f"{s}_cpu_ms_per_mcs"] for r in engine_rows], mk, label=s)
         ax.set_xscale("log"); ax.set_yscale("log"); tidy_log_axes(ax)
+        ax.set_xticks(Ls)
         ax.set_xlabel("lattice side L (100 cells fixed)"); ax.set_ylabel("CPU ms per MCS")
         ax.set_title("engine: samplers vs lattice size", fontsize=10)
         ax.grid(True, which="both", alpha=0.3); ax.legend(fontsize=8)
@@ -426,6 +427,27 @@ def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
     plt.close(fig)
 
 
+
+
+# ---------------------------------------------------------------------------------- re-timing
+def retime(pool_desc: dict, version=None) -> dict:
+    """Run 0 of a cached pool again with the code as it is now: CPU seconds per cycle now vs
+    when the pool was simulated, and whether the track is bit-identical to the cached one."""
+    from cpm.evolution.replicates import RunTask, run_task, warm_up
+    from cpm.rng import derive_seed
+    T, sampler, seed = pool_desc["T"], pool_desc["sampler"], pool_desc["seed"]
+    version = None if pool_desc["cc3d_version"] == "4.2.4" else pool_desc["cc3d_version"]
+    key = f"{pool_desc['genome']}_{sampler}_{version or '4.2.4'}_T{T}_s{seed}"
+    cached = np.load(CACHE / key / "run000.npz")
+    warm_up(version, sampler)
+    c0 = time.process_time()
+    r = run_task(RunTask(genome=pool_desc["genome"], cycles=T, seed=derive_seed(seed, 0), index=0,
+                         cc3d_version=version, sampler=sampler))
+    c = time.process_time() - c0
+    steps = (4 * T + 1) * 100
+    return {"pool": key, "cpu_per_cycle_then": float(cached["cpu"]) / steps * CYCLE_MCS,
+            "cpu_per_cycle_now": c / steps * CYCLE_MCS, "ratio_now_over_then": float(c / float(cached["cpu"])),
+            "track_bit_identical": bool(np.array_equal(r.tracks[0], cached["track"]))}
 
 # ---------------------------------------------------------------------------------- report
 def fmt(x, d=3):
@@ -488,6 +510,14 @@ def report(out: dict) -> str:
                      f"| {'yes' if r.get('pareto') else ''} | {fmt(r.get('heldout_spearman_mean'), 2)} "
                      f"| {fmt(r.get('heldout_top6_overlap_mean'), 2)} | {r.get('heldout_reference_runs', '—')} |")
         L.append("")
+    rt = out.get("retime")
+    if rt:
+        L.append("| pool (run 0) | CPU s per cycle when simulated | CPU s per cycle now | now / then | track bit-identical |")
+        L.append("|---|---|---|---|---|")
+        for r in rt:
+            L.append(f"| `{r['pool']}` | {r['cpu_per_cycle_then']:.3f} | {r['cpu_per_cycle_now']:.3f} "
+                     f"| {r['ratio_now_over_then']:.2f} | {'yes' if r['track_bit_identical'] else 'NO'} |")
+        L.append("")
     en = out.get("engine")
     if en:
         L.append("| L | boundary CPU ms/MCS | exact CPU ms/MCS | exact / boundary | boundary length b / e (z) "
@@ -522,7 +552,7 @@ def main(argv=None):
     ap.add_argument("--json", default=str(ROOT / "out" / "bench" / "accuracy_vs_time.json"))
     ap.add_argument("--plot", default=None, help="PNG path (default: docs/figures/accuracy_vs_time.png, "
                                                  "out/bench/accuracy_vs_time_quick.png with --quick)")
-    ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,ranking")
+    ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,ranking,retime")
     ap.add_argument("--report", action="store_true",
                     help="only print the markdown tables of --json and redraw the plot (no simulation)")
     a = ap.parse_args(argv)
@@ -606,6 +636,19 @@ def main(argv=None):
             log(f"   K={r['K']} t={r['t']}: ρ {r['spearman_mean']:.2f}, top-6 {r['top6_overlap_mean']:.2f}, "
                 f"{r['cpu_s_per_generation']:.0f} CPU s/generation")
 
+    if "retime" not in skip:
+        log("4. re-timing: run 0 of each pool again with the current code")
+        descs = [e["pool"] for e in est.values()]
+        descs += [out[k][p] for k, p in (("sampler", "exact_pool"), ("version", "pool_48")) if k in out]
+        if "ranking" in out:
+            descs += [{"genome": g["genome"], "sampler": "boundary", "cc3d_version": "4.2.4", "T": C["rank_T"],
+                       "seed": g["seed"]} for g in out["ranking"]["genomes"]]
+        out["retime"] = []
+        for dsc in descs:
+            r = retime(dsc)
+            out["retime"].append(r)
+            log(f"   {r['pool']}: {r['cpu_per_cycle_then']:.3f} -> {r['cpu_per_cycle_now']:.3f} CPU s per cycle "
+                f"(x{r['ratio_now_over_then']:.2f}), track bit-identical: {r['track_bit_identical']}")
     out["cpu_seconds_this_process"] = time.process_time() - c_start
     write_json(a.json, out)
     log(f"wrote {a.json}")
