@@ -491,6 +491,13 @@ def report(out: dict) -> str:
         for m, v in c["comparison"].items():
             L.append(f"| {m} | {v['a']:.3f} | {v['b']:.3f} | {v['diff']:+.3f} | {v['se']:.3f} | {v['z']:+.2f} |")
         L.append("")
+    for c in out.get("window_check", []):
+        L.append(f"**window check**: {c['genome']}, t = {c['t']}; a = {c['a']}, b = {c['b']}.\n")
+        L.append("| quantity | a | b | a − b | SE of the difference | z |")
+        L.append("|---|---|---|---|---|---|")
+        for m, v in c["comparison"].items():
+            L.append(f"| {m} | {v['a']:.3f} | {v['b']:.3f} | {v['diff']:+.3f} | {v['se']:.3f} | {v['z']:+.2f} |")
+        L.append("")
     rk = out.get("ranking")
     if rk:
         L.append("| genome | code | seed | F reference (µm/cycle) | SE |")
@@ -632,6 +639,17 @@ def main(argv=None):
             p["name"] = name
             pools.append(p)
         out["ranking"] = ranking(pools, C["rank_K"], C["rank_t"], C["rank_draws"], RANK_SEED)
+        # check of the window trick: the same genome's T_max pool read at t = rank_T against its
+        # ranking pool, whose runs end at rank_T (independent seeds)
+        for p in pools:
+            for name, mp in main_pools.items():
+                if p["genome"] == mp["genome"] and C["rank_T"] < mp["T"]:
+                    T = C["rank_T"]
+                    out.setdefault("window_check", []).append(
+                        {"genome": name, "t": T, "a": f"pool at T = {mp['T']} read at t = {T} (N = {mp['N']})",
+                         "b": f"pool at T = {T} (N = {p['N']}, seed {p['seed']})",
+                         "comparison": compare(window(mp["tracks"], T), window(p["tracks"], T), T,
+                                               np.random.default_rng(p["seed"]))})
         for r in out["ranking"]["rows"]:
             log(f"   K={r['K']} t={r['t']}: ρ {r['spearman_mean']:.2f}, top-6 {r['top6_overlap_mean']:.2f}, "
                 f"{r['cpu_s_per_generation']:.0f} CPU s/generation")
