@@ -27,7 +27,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.kernels.jit import hot
+from numba import njit
+
+from cpm.kernels.jit import OPTIONS, hot
 
 from cpm.cells import LAMBDA_VEC_X, TYPE, VOLUME, XCM
 from cpm.kernels.compose import TermKernel
@@ -213,6 +215,17 @@ def delta_com(idx, x, y, z, new, old, S, P):
     return e
 
 
+@njit(**OPTIONS)
+def _any_lambda_vec(cp):
+    """Any cell row with a non-zero (or NaN) lambdaVec: one pass, no temporaries (this runs
+    before every sweep; numpy's slice-compare-any cost 12 µs per MCS on the protocell)."""
+    for c in range(cp.shape[0]):
+        for j in range(LAMBDA_VEC_X, LAMBDA_VEC_X + 3):
+            if cp[c, j] != 0:
+                return True
+    return False
+
+
 class ExternalPotentialTerm:
     name = NAME
 
@@ -247,8 +260,7 @@ class ExternalPotentialTerm:
             return bool(np.any(self.glob != 0))
         if self.mode == BY_TYPE:
             return bool(np.any((self.by_type != 0).any(axis=1) & (self.feels != 0)))
-        cp = sim.cells.cp
-        return bool(np.any(cp[:, LAMBDA_VEC_X:LAMBDA_VEC_X + 3] != 0))
+        return _any_lambda_vec(sim.cells.cp)
 
     def before_sweep(self, sim):
         """λ changes only between sweeps (steppables, Python): a zero potential is skipped."""
