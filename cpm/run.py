@@ -12,6 +12,11 @@
     finish() of every steppable, same order as start (skipped after stop_simulation():
         on_stop() instead)
 
+MCS in which nothing Python-side happens (no steppable step due — a step that is the base
+class's no-op does not count —, no snapshot, trace or replay) run as one kernel call
+(``Simulation.sweeps``, at most ``MAX_BATCH`` MCS): the same chain, without the per-MCS
+Python and dispatch cost.
+
 ``frequency`` is used as CompuCell3D uses it (``not mcs % frequency``): any non-zero
 number; 0 or a non-number is rejected when the run starts.  While a steppable method
 runs, ``Runner.current`` is ``(steppable, method name, mcs)``, so an exception can be
@@ -82,6 +87,33 @@ class Runner:
     def _due(s, mcs):
         return not mcs % getattr(s, "frequency", 1)
 
+    # at most this many MCS per kernel call, so progress and Python-side timing stay fine-grained
+    MAX_BATCH = 100
+
+    @staticmethod
+    def _acts(s) -> bool:
+        """False for a steppable whose step() is the base class's no-op (skipping it is invisible)."""
+        return not getattr(getattr(s, "step", None), "__cpm_noop__", False)
+
+    def _quiet(self, mcs, before, after, replay_pending) -> int:
+        """How many MCS from ``mcs`` on can run as one kernel call: no steppable step due, a sweep
+        in each (not the skipped MCS 0 of 4.7+), no replay, no per-attempt trace, and no snapshot
+        inside the stretch (one may follow its last MCS)."""
+        sim = self.sim
+        if replay_pending or sim._trace is not None or (mcs == 0 and not self.sweep_at_mcs0):
+            return 1
+        acting = [s for s in before + after if self._acts(s)]
+        n = 0
+        m = mcs
+        while m < self.steps and n < self.MAX_BATCH:
+            if any(self._due(s, m) for s in acting):
+                break
+            n += 1
+            m += 1
+            if self.snapshot and self.snapshot_every and m % self.snapshot_every == 0:
+                break
+        return max(n, 1)
+
     def _call(self, s, method, mcs, *args):
         self.current = (s, method, mcs)
         getattr(s, method)(*args)
@@ -113,8 +145,20 @@ class Runner:
                 if self.stop_requested:
                     break
                 sim.mcs = mcs
+                quiet = self._quiet(mcs, before, after, replay_pending)
+                if quiet > 1:
+                    # nothing Python-side happens in these MCS: one kernel call for all of them
+                    sim.sweeps(quiet)
+                    res.sweeps += quiet
+                    mcs += quiet
+                    res.mcs = mcs
+                    if self.snapshot and self.snapshot_every and mcs % self.snapshot_every == 0:
+                        self.snapshot(mcs)
+                    if self.progress:
+                        self.progress(mcs, self.steps, time.perf_counter() - t_loop)
+                    continue
                 for s in before:
-                    if self._due(s, mcs):
+                    if self._due(s, mcs) and self._acts(s):
                         s.mcs = mcs
                         self._call(s, "step", mcs, mcs)
                 if mcs != 0 or self.sweep_at_mcs0:
@@ -125,7 +169,7 @@ class Runner:
                         sim.sweep()
                     res.sweeps += 1
                 for s in after:
-                    if self._due(s, mcs):
+                    if self._due(s, mcs) and self._acts(s):
                         s.mcs = mcs
                         self._call(s, "step", mcs, mcs)
                 for cb in self.steer_callbacks:

@@ -243,6 +243,42 @@ class Simulation:
         self.stats.boundary_hits += out.boundary_hits
         return out
 
+    def sweeps(self, n_mcs: int) -> SweepStats:
+        """``n_mcs`` consecutive MCS (``self.mcs`` … ``self.mcs + n_mcs − 1``) in one kernel call:
+        the same chain as ``n_mcs`` calls of ``sweep()`` with nothing in between (the run loop
+        uses it where no steppable, snapshot or trace needs the MCS in between).  Leaves
+        ``self.mcs`` at the last MCS swept."""
+        if n_mcs <= 0:
+            return SweepStats()
+        if n_mcs == 1 or self._trace is not None:
+            out = SweepStats()
+            for k in range(n_mcs):
+                if k:
+                    self.mcs += 1
+                o = self.sweep()
+                out = SweepStats(out.accepted + o.accepted, out.evaluated + o.evaluated,
+                                 out.attempts + o.attempts, out.boundary_hits + o.boundary_hits)
+            return out
+        for t in self._before_sweep:
+            t.before_sweep(self)
+        S, TP, A = self.S, self.TP, self.A
+        st = np.zeros(4, dtype=np.int64)
+        t0 = time.perf_counter()
+        mcs0 = int(self.mcs)
+        if self.sampler == "exact":
+            self.K.sweeps_exact(n_mcs, mcs0, self.n_attempts, S, TP, A, self.rng_state, self.term_out,
+                                _NO_TRACE, st)
+        else:
+            self.K.sweeps_boundary(n_mcs, mcs0, self.n_attempts, S, TP, A, self.rng_state, self.term_out, st)
+        self.sweep_seconds += time.perf_counter() - t0
+        self.mcs = mcs0 + n_mcs - 1
+        out = SweepStats(int(st[0]), int(st[1]), self.n_attempts * n_mcs, int(st[3]))
+        self.stats.accepted += out.accepted
+        self.stats.evaluated += out.evaluated
+        self.stats.attempts += out.attempts
+        self.stats.boundary_hits += out.boundary_hits
+        return out
+
     def _sweep_traced(self, S, TP, A, st):
         buf = self._trace.buffer
         a = 0

@@ -81,6 +81,7 @@ class SteppablePy:
 
     def step(self, mcs):
         pass
+    step.__cpm_noop__ = True        # the run loop may skip a step no subclass overrides
 
     def finish(self):
         pass

@@ -714,6 +714,12 @@ def after(idx, x, y, z, new, old, S, P):
         _break_one(P, S, old)
 
 
+@hot
+def set_mcs(mcs, S, P):
+    """The MCS new links record (multi-MCS kernel calls; ``before_sweep`` sets it otherwise)."""
+    P[1][S_MCS] = mcs
+
+
 # ============================================================================ Python side
 def _law_program(params):
     from cc3dml.plugins.focal_point_plasticity import compile_law
@@ -848,7 +854,7 @@ class FocalPointPlasticityTerm:
         return self.plugin
 
     def kernel(self, sim) -> TermKernel:
-        self._tk = TermKernel(self.column, __name__, "delta", self.P, after="after",
+        self._tk = TermKernel(self.column, __name__, "delta", self.P, after="after", on_mcs="set_mcs",
                               trackers=frozenset({"com"}), total=self.total, owner=self)
         return self._tk
 

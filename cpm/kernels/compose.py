@@ -58,6 +58,9 @@ class TermKernel:
                 kernel skips the term's ``delta`` (its share is exactly 0) without calling
                 it; the owner keeps it current in ``before_sweep`` (a declared term whose
                 parameters are all zero then costs one load and a branch per attempt)
+    on_mcs      optional njit ``f(mcs, S, P)`` run at the start of every MCS inside a
+                multi-MCS kernel call (``sweeps_*``): per-MCS term state such as the MCS a
+                new FPP link records (``before_sweep`` runs once per call, in Python)
     trackers    trackers the term reads: "surface", "com", "inertia"
     total       plain-numpy ``f(sim) -> float`` total energy (tests: ΔE = E_after − E_before)
     """
@@ -68,6 +71,7 @@ class TermKernel:
     after: Optional[str] = None
     constraint: Optional[str] = None
     gate: Optional[int] = None
+    on_mcs: Optional[str] = None
     trackers: frozenset = frozenset()
     total: Optional[Callable] = None
     owner: Any = None            # the Python-side term object (for refresh / plugin API)
@@ -124,6 +128,8 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
             names.append(f"{t.after} as term{i}_after")
         if t.constraint:
             names.append(f"{t.constraint} as term{i}_constraint")
+        if t.on_mcs:
+            names.append(f"{t.on_mcs} as term{i}_on_mcs")
         lines.append(f"from {t.module} import {', '.join(names)}")
     lines.append("")
 
@@ -151,6 +157,15 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
         body.append("    if c != 0.0:\n        return c")
     body.append("    return 0.0")
     lines += body + [f"HAS_CONSTRAINT = {bool(cons)}", ""]
+
+    # mcs_hooks: per-MCS term state inside multi-MCS kernel calls
+    body = ["def mcs_hooks(mcs, S, TP):"]
+    hooks = [i for i, t in enumerate(terms) if t.on_mcs]
+    for i in hooks:
+        body.append(f"    term{i}_on_mcs(mcs, S, TP[{i}])")
+    if not hooks:
+        body.append("    return")
+    lines += body + [""]
 
     # set_pixel: the single write path
     b = ["def set_pixel(idx, new, S, TP):",
@@ -227,9 +242,10 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
     inl = "_inl" if os.environ.get("CPM_INLINE_TEMPLATE", "1") == "1" else "_jit"
     for fn in ("cell_temperature", "effective_temperature", "acceptance", "copy_target", "evaluate_at",
                "delta_energy", "constraint_energy", "set_pixel_at", "set_pixel", "boundary_update",
-               "pair_membership", "pair_active"):
+               "pair_membership", "pair_active", "mcs_hooks"):
         lines.append(f"{fn} = {inl}({fn})")
-    for fn in ("_evaluate", "_sweep_exact", "_sweep_boundary", "_set_pixels", "_rebuild_boundary",
+    for fn in ("_evaluate", "_sweep_exact", "_sweep_boundary", "_sweeps_exact", "_sweeps_boundary",
+               "_set_pixels", "_rebuild_boundary",
                "_detach_S", "_detach_TP", "_detach_A"):
         lines.append(f"{fn} = _jit({fn})")
     lines.append(_ENTRY_POINTS)
@@ -249,6 +265,16 @@ def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
 def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     return _sweep_boundary(n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
                            unmanaged(out), unmanaged(stats))
+
+@_jit
+def sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
+    _sweeps_exact(n_mcs, mcs0, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
+                  unmanaged(out), unmanaged(trace), unmanaged(stats))
+
+@_jit
+def sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):
+    _sweeps_boundary(n_mcs, mcs0, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
+                     unmanaged(out), unmanaged(stats))
 
 @_jit
 def set_pixels(indices, new, S, TP):

@@ -254,6 +254,22 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     return n_attempts
 
 
+def _sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
+    """``n_mcs`` consecutive MCS of the exact sampler in one call, ``trace`` with no rows (no
+    per-attempt record): what the run loop uses between steppable calls.  The same draws and
+    copies as one call per MCS."""
+    for m in range(n_mcs):
+        mcs_hooks(mcs0 + m, S, TP)
+        _sweep_exact(n_attempts, 0, S, TP, A, rng, out, trace, stats)
+
+
+def _sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):
+    """``n_mcs`` consecutive MCS of the boundary sampler in one call (see ``_sweeps_exact``)."""
+    for m in range(n_mcs):
+        mcs_hooks(mcs0 + m, S, TP)
+        _sweep_boundary(n_attempts, S, TP, A, rng, out, stats)
+
+
 def _set_pixels(indices, new, S, TP):
     """Python-side writes (initializers, steppables): the same write path as the sampler."""
     for i in range(indices.shape[0]):
