@@ -493,6 +493,10 @@ def run(cfg: dict, out: str, *, workers: Optional[int] = None, scheduler: Option
                 if results[i] is None and (i, seeds[i], pop[i]) in partial:
                     results[i] = partial[(i, seeds[i], pop[i])]
             todo = [i for i in range(len(pop)) if results[i] is None]
+            # largest morphologies first (cost ~ cells): the generation does not end on one long
+            # evaluation while the other workers idle; results are stored by index, so the order
+            # changes nothing else
+            todo.sort(key=lambda i: -Genome.parse(pop[i]).n_cells)
             window = max_in_flight(executor)
             with open(os.path.join(out, PARTIAL), "a") as pf:
                 ndone = len(pop) - len(todo)
