@@ -315,24 +315,30 @@ def max_in_flight(executor: Executor) -> int:
 
 
 def dask_executor(address: str):
-    """(executor, client) for a dask.distributed scheduler address (``local`` starts a LocalCluster)."""
+    """(executor, closer) for a dask.distributed scheduler address (``local`` starts a LocalCluster
+    with two single-threaded worker processes, its dashboard on a free port; the closer shuts the
+    client and, for ``local``, the cluster)."""
     try:
         from dask.distributed import Client, LocalCluster
     except ImportError:
         raise ConfigError("--scheduler needs dask.distributed, which is not installed: "
                           "pip install 'cpm[dask]' (or pip install 'dask[distributed]')") from None
     if address == "local":
-        client = Client(LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None))
-    else:
-        client = Client(address)
-    return client.get_executor(), client
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
+        client = Client(cluster)
+
+        def closer():
+            client.close()
+            cluster.close()
+        return client.get_executor(), closer
+    client = Client(address)
+    return client.get_executor(), client.close
 
 
 def make_executor(cfg: dict, workers: Optional[int] = None, scheduler: Optional[str] = None):
     """(executor, closer) for the run."""
     if scheduler:
-        ex, client = dask_executor(scheduler)
-        return ex, client.close
+        return dask_executor(scheduler)
     from .replicates import default_jobs
     n = default_jobs() if workers is None else int(workers)
     if n <= 1:
