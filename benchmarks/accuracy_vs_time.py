@@ -35,7 +35,7 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np
 
-from benchmarks.common import machine, peer_scene_xml, write_json
+from benchmarks.common import machine, peer_scene_xml, place_fixed_block, write_json
 
 CACHE = ROOT / "out" / "bench" / "accuracy_cache"
 CYCLE_MCS = 400
@@ -307,12 +307,7 @@ def engine_run(L: int, sampler: str, seed: int, mcs: int) -> dict:
     from cpm.simulation import Simulation
     sim = Simulation(parse_xml_string(peer_scene_xml(L, mcs, seed)), sampler=sampler, seed=seed)
     sim.warm_up()
-    lo = L // 2 - 50
-    for i in range(10):
-        for j in range(10):
-            cid = sim.create_cell(1)
-            x0, y0 = lo + 10 * i, lo + 10 * j
-            sim.set_pixels(sim.lattice.box_indices(x0, x0 + 9, y0, y0 + 9, 0, 0), cid)
+    place_fixed_block(sim, L)
     acc0 = sim.stats.accepted
     c0 = time.process_time()
     for _ in range(mcs):

@@ -35,6 +35,18 @@ def place_peer_cells(sim, L: int) -> int:
     return n * n
 
 
+def place_fixed_block(sim, L: int) -> int:
+    """The 100 cells of the L = 200 peer scene (a 10×10 block of 10×10 px cells) centred in an
+    L×L lattice: the same cells whatever the lattice size."""
+    lo = L // 2 - 50
+    for i in range(10):
+        for j in range(10):
+            cid = sim.create_cell(1)
+            x0, y0 = lo + 10 * i, lo + 10 * j
+            sim.set_pixels(sim.lattice.box_indices(x0, x0 + 9, y0, y0 + 9, 0, 0), cid)
+    return 100
+
+
 def machine() -> dict:
     return {"python": platform.python_version(), "machine": platform.machine(),
             "processor": platform.processor(), "cpus": os.cpu_count()}

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np
 
-from benchmarks.common import machine, peer_scene_xml, place_peer_cells, write_json
+from benchmarks.common import machine, peer_scene_xml, place_fixed_block, place_peer_cells, write_json
 from cc3dml.parse import parse_xml_string
 from cpm.cells import VOLUME
 from cpm.simulation import Simulation
@@ -35,13 +35,7 @@ def run(L, mcs, sampler, seed=1, fixed_cells=None, warm=None):
     if fixed_cells is None:
         n_cells = place_peer_cells(sim, L)
     else:  # the L = 200 cell block, centred in a larger lattice
-        lo = L // 2 - 50
-        for i in range(10):
-            for j in range(10):
-                cid = sim.create_cell(1)
-                x0, y0 = lo + 10 * i, lo + 10 * j
-                sim.set_pixels(sim.lattice.box_indices(x0, x0 + 9, y0, y0 + 9, 0, 0), cid)
-        n_cells = 100
+        n_cells = place_fixed_block(sim, L)
     warm = WARM.get(L, 2) if warm is None else warm
     for _ in range(warm):
         sim.sweep()
