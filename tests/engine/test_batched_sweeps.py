@@ -82,3 +82,14 @@ def test_run_loop_calls_every_due_step_and_matches_a_per_mcs_run():
         Runner.MAX_BATCH = saved
     for x, y in zip(_state(sims[0]), _state(sims[1])):
         assert np.array_equal(x, y)
+
+
+def test_snapshots_and_progress_land_on_their_mcs_with_batching():
+    sim = _sim("boundary")
+    snaps, prog = [], []
+    r = Runner(sim, [], steps=57, snapshot_every=10, snapshot=snaps.append,
+               progress=lambda m, n, t: prog.append(m))
+    r.run()
+    assert snaps == [10, 20, 30, 40, 50]
+    assert prog[-1] == 57 and all(b > a for a, b in zip(prog, prog[1:]))
+    assert r.result.sweeps == 56                     # 4.8 semantics: no sweep at MCS 0
