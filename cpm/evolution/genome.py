@@ -236,29 +236,31 @@ def check_scale(scale) -> int:
     return s
 
 
-def morphology_extent(genome: Genome, scale: int = 1, layout: str = "cartesian") -> int:
-    """Side in pixels of the morphology's initial bounding box (inclusive boxes: +1)."""
-    ext = CELL_DIAMETER * genome.side * scale + 1
+def morphology_extent(genome: Genome, scale: int = 1, layout: str = "cartesian", resolution: int = 1) -> int:
+    """Side in pixels of the morphology's initial bounding box (inclusive boxes: +1);
+    ``resolution``: pixels per µm (cpm.evolution.resolution)."""
+    d = CELL_DIAMETER * resolution
+    ext = d * genome.side * scale + 1
     if check_layout(layout) == "hex":
-        ext += int(scale * CELL_DIAMETER / 2)
+        ext += int(scale * d / 2)
     return ext
 
 
-def corner_offset(zone: int, genome: Genome, scale: int = 1) -> int:
+def corner_offset(zone: int, genome: Genome, scale: int = 1, resolution: int = 1) -> int:
     """The authors' offset of the morphology's corner from its zone's corner."""
-    return int((zone - 2 - genome.side * CELL_DIAMETER * scale) / 2) + 1
+    return int((zone - 2 - genome.side * CELL_DIAMETER * resolution * scale) / 2) + 1
 
 
-def check_zone(zone, genome: Genome, scale: int = 1, layout: str = "cartesian") -> int:
+def check_zone(zone, genome: Genome, scale: int = 1, layout: str = "cartesian", resolution: int = 1) -> int:
     try:
         z = int(zone)
     except (TypeError, ValueError):
         raise GenomeError(f"zone {zone!r}: the side of a replicate's walled zone in pixels") from None
-    need = morphology_extent(genome, scale, layout) + 4
+    need = morphology_extent(genome, scale, layout, resolution) + 4
     if z < need:
         raise GenomeError(f"zone {z} px is too small for a {genome.side * scale}×{genome.side * scale}-cell "
                           f"morphology ({need - 4} px wide): use at least {need}, better "
-                          f"{max(DEFAULT_ZONE, 2 * need)} (the authors used {DEFAULT_ZONE})")
+                          f"{max(DEFAULT_ZONE * resolution, 2 * need)} (the authors used {DEFAULT_ZONE})")
     return z
 
 
@@ -288,13 +290,13 @@ def wall_lines(corner: tuple, zone: int, first_id: int, zone_index: int = 0) -> 
 
 
 def cell_lines(genome: Genome, origin: tuple, first_id: int, scale: int = 1, layout: str = "cartesian",
-               zone_index: int = 0) -> list:
+               zone_index: int = 0, resolution: int = 1) -> list:
     """PIF boxes of the morphology with its corner at ``origin`` (the authors' order and overlap)."""
     layout = check_layout(layout)
     s = check_scale(scale)
     a = genome.grid()
     n = genome.side
-    d = CELL_DIAMETER
+    d = CELL_DIAMETER * resolution
     shift = int(s * d / 2) if layout == "hex" else 0
     out = []
     cid = first_id
@@ -325,6 +327,7 @@ class LatticeLayout:
     genome: Genome
     scale: int
     layout: str
+    resolution: int = 1              # pixels per µm (cpm.evolution.resolution)
 
     @property
     def dims(self) -> tuple:
@@ -351,7 +354,7 @@ def zones_grid(zones_per_lattice: int) -> int:
 
 
 def build_layout(genome: GenomeLike, zone: int = DEFAULT_ZONE, scale: int = 1, layout: str = "cartesian",
-                 zones_per_lattice: int = 1, n_used: Optional[int] = None) -> LatticeLayout:
+                 zones_per_lattice: int = 1, n_used: Optional[int] = None, resolution: int = 1) -> LatticeLayout:
     """Walls and cells of ``n_used`` replicates (default: every zone) on one lattice.
 
     Zone k sits at grid position (k // g, k % g) (x index, y index), as the authors'
@@ -359,12 +362,12 @@ def build_layout(genome: GenomeLike, zone: int = DEFAULT_ZONE, scale: int = 1, l
     g_ = Genome.parse(genome)
     s = check_scale(scale)
     lay = check_layout(layout)
-    zone = check_zone(zone, g_, s, lay)
+    zone = check_zone(zone, g_, s, lay, resolution)
     g = zones_grid(zones_per_lattice)
     used = g * g if n_used is None else int(n_used)
     if not 1 <= used <= g * g:
         raise GenomeError(f"{used} replicates do not fit {g * g} zone(s)")
-    off = corner_offset(zone, g_, s)
+    off = corner_offset(zone, g_, s, resolution)
     lines = []
     nid = 1
     for k in range(used):
@@ -372,10 +375,10 @@ def build_layout(genome: GenomeLike, zone: int = DEFAULT_ZONE, scale: int = 1, l
         corner = (zx * zone, zy * zone)
         w = wall_lines(corner, zone, nid, k)
         nid += len(w)
-        c = cell_lines(g_, (corner[0] + off, corner[1] + off), nid, s, lay, k)
+        c = cell_lines(g_, (corner[0] + off, corner[1] + off), nid, s, lay, k, resolution)
         nid += len(c)
         lines += w + c
-    return LatticeLayout(zone, g, used, tuple(lines), g_, s, lay)
+    return LatticeLayout(zone, g, used, tuple(lines), g_, s, lay, resolution)
 
 
 def pif_boxes(lay: LatticeLayout) -> list:

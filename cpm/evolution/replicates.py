@@ -46,6 +46,7 @@ import numpy as np
 from cpm.rng import derive_seed
 
 from . import metrics as M
+from .resolution import check_resolution, rescale_model, steppable_params
 from .genome import (DEFAULT_ZONE, Genome, GenomeError, build_layout, check_layout, check_scale, pif_boxes,
                      resolve_genome, zones_grid)
 
@@ -114,6 +115,7 @@ class RunTask:
     vectorised: bool = True
     count_violations: bool = False          # exact sampler + per-attempt record (slow): violating copies
     connectivity_check_every: int = 0
+    resolution: int = 1                     # pixels per µm (cpm.evolution.resolution); 1: the paper's
     tag: object = None                      # caller's label (evaluate_many)
 
 
@@ -176,8 +178,9 @@ def build_simulation(task: RunTask):
     from cpm.io.initializers import apply_pif_boxes
     from cpm.simulation import Simulation
     genome = Genome.parse(task.genome)
-    lay = build_layout(genome, task.zone, task.scale, task.layout, task.zones_per_lattice, task.n_used)
-    base = model_spec(task.cc3d_version)
+    r = task.resolution
+    lay = build_layout(genome, task.zone, task.scale, task.layout, task.zones_per_lattice, task.n_used, r)
+    base = rescale_model(model_spec(task.cc3d_version), r)
     potts = dataclasses.replace(base.potts, dim=lay.dims, steps=steps_for_cycles(task.cycles), random_seed=None)
     model = dataclasses.replace(base, potts=potts, initializers=[])
     sampler = "exact" if task.count_violations else task.sampler
@@ -187,6 +190,9 @@ def build_simulation(task: RunTask):
     mod = steppable_module()
     params = {"zone": task.zone, "vectorised": task.vectorised, "cycles": None,
               "connectivity_check_every": task.connectivity_check_every}
+    if r != 1:
+        scaled = steppable_params(mod.PARAMETERS, r)
+        params.update({k: v for k, v in scaled.items() if v != mod.PARAMETERS[k]})
     stp = [mod.ConstraintInitializerSteppable(frequency=1, params=params),
            mod.ActuationSteppable(frequency=10, params=params),
            mod.LinkUpdaterSteppable(frequency=10, params=params),
@@ -222,9 +228,10 @@ def run_task(task: RunTask) -> RunResult:
     res = run_steppables(sim, stp)
     rec = stp[-1]
     n = task.n_used
-    initial = np.asarray(rec.initial, dtype=np.float64)[:n]
-    final = np.asarray(rec.final, dtype=np.float64)[:n]
-    tracks = np.stack([np.asarray(t)[:n] for t in rec.zone_tracks], axis=1) if rec.zone_tracks else \
+    um = 1.0 / task.resolution                # pixels → µm
+    initial = np.asarray(rec.initial, dtype=np.float64)[:n] * um
+    final = np.asarray(rec.final, dtype=np.float64)[:n] * um
+    tracks = np.stack([np.asarray(t)[:n] for t in rec.zone_tracks], axis=1) * um if rec.zone_tracks else \
         np.zeros((n, 0, 2))
     from cpm.cells import ALIVE, TYPE
     ci = sim.cells.ci
@@ -406,7 +413,7 @@ class Evaluation:
 
 def _tasks_for(genome: Genome, runs: int, cycles: int, seed: int, layout: str, scale: int, zone: int,
                zones_per_lattice: int, cc3d_version, sampler: str, vectorised: bool, count_violations: bool,
-               connectivity_check_every: int, tag=None) -> list:
+               connectivity_check_every: int, tag=None, resolution: int = 1) -> list:
     g = zones_grid(zones_per_lattice)
     per = g * g
     tasks = []
@@ -417,7 +424,7 @@ def _tasks_for(genome: Genome, runs: int, cycles: int, seed: int, layout: str, s
                              layout=layout, scale=scale, zone=int(zone), zones_per_lattice=per, n_used=used,
                              cc3d_version=cc3d_version, sampler=sampler, vectorised=vectorised,
                              count_violations=count_violations, connectivity_check_every=connectivity_check_every,
-                             tag=tag))
+                             resolution=resolution, tag=tag))
     return tasks
 
 
@@ -433,13 +440,13 @@ def _collect(genome: Genome, name, runs, cycles, seed, layout, scale, zone, zone
                       track_mcs=mcs, metrics=M.summarize(vec, cycles), seconds=seconds, run_results=results)
 
 
-def _check(runs, cycles, layout, scale, zone, genome=None, zones_per_lattice=1):
+def _check(runs, cycles, layout, scale, zone, genome=None, zones_per_lattice=1, resolution=1):
     if int(runs) < 1:
         raise GenomeError(f"runs must be >= 1, got {runs}")
     if int(cycles) < 1:
         raise GenomeError(f"cycles must be >= 1 (the initial position is taken at MCS 100), got {cycles}")
     if genome is not None:                     # validate here, not in a worker
-        build_layout(genome, zone, scale, layout, zones_per_lattice, 1)
+        build_layout(genome, zone, scale, layout, zones_per_lattice, 1, resolution)
     return check_layout(layout), check_scale(scale), int(zone)
 
 
@@ -447,7 +454,7 @@ def evaluate(genome, runs: int = 4, cycles: int = 10, *, layout: str = "cartesia
              zone: int = DEFAULT_ZONE, zones_per_lattice: int = 1, cc3d_version: Optional[str] = None,
              seed: int = 0, jobs: Optional[int] = None, executor: Optional[Executor] = None,
              sampler: str = "boundary", vectorised: bool = True, count_violations: bool = False,
-             connectivity_check_every: int = 0,
+             connectivity_check_every: int = 0, resolution: int = 1,
              progress: Optional[Callable[[int, int], None]] = None) -> Evaluation:
     """K = ``runs`` runs of T = ``cycles`` actuation cycles of one genome; the paper's metrics.
 
@@ -457,17 +464,22 @@ def evaluate(genome, runs: int = 4, cycles: int = 10, *, layout: str = "cartesia
     master seed; run l's seed is ``derive_seed(seed, l)``.  ``jobs``: worker processes (None:
     all cores; 1: this process).  Returns an :class:`Evaluation` (``.F``, ``.D_um``,
     ``.sigma_deg``, ``.vectors`` ...).  A genome with no cells gives zero vectors without
-    simulating."""
+    simulating.  ``resolution``: pixels per µm (1: the paper's 10 px cells; 2: 20 px cells with the
+    energy parameters rescaled, see cpm.evolution.resolution; the default zone scales with it);
+    vectors and tracks are always in µm."""
     t0 = time.perf_counter()
     g, name = resolve_genome(genome)
-    layout, scale, zone = _check(runs, cycles, layout, scale, zone, g, zones_per_lattice)
+    resolution = check_resolution(resolution)
+    if zone == DEFAULT_ZONE:
+        zone = DEFAULT_ZONE * resolution
+    layout, scale, zone = _check(runs, cycles, layout, scale, zone, g, zones_per_lattice, resolution)
     if g.n_cells == 0:
         z = np.zeros((int(runs), 2))
         return Evaluation(str(g), name, int(runs), int(cycles), layout, scale, zone, int(zones_per_lattice),
                           cc3d_version or PROJECT_VERSION, int(seed), z, np.zeros((int(runs), 0, 2)), [],
                           M.summarize(z, cycles), time.perf_counter() - t0, [])
     tasks = _tasks_for(g, int(runs), cycles, seed, layout, scale, zone, zones_per_lattice, cc3d_version, sampler,
-                       vectorised, count_violations, connectivity_check_every)
+                       vectorised, count_violations, connectivity_check_every, resolution=resolution)
     results = run_tasks(tasks, jobs=jobs, executor=executor, progress=progress)
     return _collect(g, name, runs, cycles, seed, layout, scale, zone, zones_per_lattice, cc3d_version, results,
                     time.perf_counter() - t0)
