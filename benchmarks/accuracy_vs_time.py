@@ -46,13 +46,13 @@ CONFIG = {
     "full": dict(
         est_genomes=[("hand-crafted-right", 1001), ("evolved-1", 1002)], est_N=32, est_T=50,
         est_K=[1, 2, 4, 10], est_t=[2, 5, 10, 20, 50], draws=4000,
-        exact_N=24, exact_T=5, v48_N=32, v48_T=10,
+        exact_N=24, exact_T=5, v48_N=32, v48_T=10, res_N=16, res_T=10,
         rank_random=5, rank_N=16, rank_T=20, rank_K=[1, 2, 4, 8], rank_t=[2, 5, 10, 20], rank_draws=2000,
         engine_L=[200, 400, 800], engine_seeds=24, engine_mcs=300),
     "quick": dict(
         est_genomes=[("hand-crafted-right", 1001)], est_N=8, est_T=10,
         est_K=[1, 2, 4], est_t=[2, 5, 10], draws=500,
-        exact_N=3, exact_T=2, v48_N=6, v48_T=5,
+        exact_N=3, exact_T=2, v48_N=6, v48_T=5, res_N=3, res_T=3,
         rank_random=2, rank_N=4, rank_T=5, rank_K=[1, 2, 4], rank_t=[2, 5], rank_draws=300,
         engine_L=[200, 400], engine_seeds=3, engine_mcs=60),
 }
@@ -68,14 +68,16 @@ def log(msg: str) -> None:
 
 
 # ---------------------------------------------------------------------------------- pools
-def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary", version=None) -> dict:
-    """N runs of ``cycles`` cycles; cached per run.  Returns tracks (N, cycles+1, 2) in µm
-    (px), cpu (N,) CPU seconds per run and sweeps (N,) wall seconds inside the kernel."""
+def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary", version=None,
+         resolution: int = 1) -> dict:
+    """N runs of ``cycles`` cycles; cached per run.  Returns tracks (N, cycles+1, 2) in µm,
+    cpu (N,) CPU seconds per run and sweeps (N,) wall seconds inside the kernel.
+    ``resolution``: pixels per µm (2: 20 px cells, cpm.evolution.resolution; zone 800 px)."""
     from cpm.evolution.genome import resolve_genome
     from cpm.evolution.replicates import RunTask, run_task, warm_up
     from cpm.rng import derive_seed
     g, _ = resolve_genome(genome)
-    key = f"{g}_{sampler}_{version or '4.2.4'}_T{cycles}_s{seed}"
+    key = f"{g}_{sampler}_{version or '4.2.4'}_T{cycles}_s{seed}" + (f"_r{resolution}" if resolution != 1 else "")
     d = CACHE / key
     d.mkdir(parents=True, exist_ok=True)
     tracks, cpu, sweeps, evals = [], [], [], []
@@ -84,7 +86,7 @@ def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary",
         if not f.exists():
             warm_up(version, sampler)                    # compile outside the timed run
             task = RunTask(genome=str(g), cycles=cycles, seed=derive_seed(seed, l), index=l,
-                           cc3d_version=version, sampler=sampler)
+                           cc3d_version=version, sampler=sampler, zone=400 * resolution, resolution=resolution)
             c0 = time.process_time()
             r = run_task(task)
             c = time.process_time() - c0
@@ -98,7 +100,7 @@ def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary",
     cpu = np.array(cpu)
     steps = (4 * cycles + 1) * 100
     return {"genome": str(g), "name": genome, "seed": seed, "N": n, "T": cycles, "sampler": sampler,
-            "cc3d_version": version or "4.2.4", "tracks": tr, "cpu": cpu,
+            "cc3d_version": version or "4.2.4", "resolution": resolution, "tracks": tr, "cpu": cpu,
             # CPU seconds per actuation cycle (400 MCS) per run, from CPU per MCS
             "cpu_per_cycle": float(cpu.sum() / (n * steps) * CYCLE_MCS),
             "sweep_per_cycle": float(np.sum(sweeps) / (n * steps) * CYCLE_MCS),
@@ -471,13 +473,13 @@ def report(out: dict) -> str:
                      f"| {mark('sigma_plain', fmt(row['rmse_sigma_plain']))} | {row['bias_D_per_cycle']:+.3f} "
                      f"| {row['bias_sigma_circ']:+.2f} | {fr} |")
         L.append("")
-    for key, label in (("sampler", "sampler"), ("version", "semantics")):
+    for key, label in (("sampler", "sampler"), ("version", "semantics"), ("resolution", "resolution")):
         c = out.get(key)
         if not c:
             continue
-        pb = c.get("exact_pool") or c.get("pool_48")
-        ratio = c.get("cost_ratio_exact_over_boundary") or c.get("cost_ratio_48_over_424")
-        na = c.get("boundary_pool_N") or c.get("pool_424_N")
+        pb = c.get("exact_pool") or c.get("pool_48") or c.get("pool_r2")
+        ratio = c.get("cost_ratio_exact_over_boundary") or c.get("cost_ratio_48_over_424") or c.get("cost_ratio_r2_over_r1")
+        na = c.get("boundary_pool_N") or c.get("pool_424_N") or c.get("pool_r1_N")
         L.append(f"**{label}**: {c['genome']}, window t = {c['t']} cycles; a = {c['a']} (N = {na}), "
                  f"b = {c['b']} (N = {pb['N']} runs at T = {pb['T']}, master seed {pb['seed']}, "
                  f"{pb['cpu_per_cycle']:.3f} CPU s per cycle per run; cost ratio b/a = {ratio:.2f}).\n")
@@ -554,7 +556,7 @@ def main(argv=None):
     ap.add_argument("--json", default=str(ROOT / "out" / "bench" / "accuracy_vs_time.json"))
     ap.add_argument("--plot", default=None, help="PNG path (default: docs/figures/accuracy_vs_time.png, "
                                                  "out/bench/accuracy_vs_time_quick.png with --quick)")
-    ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,ranking,retime")
+    ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,resolution,ranking,retime")
     ap.add_argument("--report", action="store_true",
                     help="only print the markdown tables of --json and redraw the plot (no simulation)")
     a = ap.parse_args(argv)
@@ -624,6 +626,20 @@ def main(argv=None):
                           "cost_ratio_48_over_424": p8["cpu_per_cycle"] / pb["cpu_per_cycle"]}
         log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, F diff "
             f"{cmp_['F']['diff']:+.3f} ± {cmp_['F']['se']:.3f}")
+
+    if "resolution" not in skip and first in main_pools:
+        T = C["res_T"]
+        log(f"1d. resolution: 20 px cells (2 px per µm, parameters rescaled) pool N = {C['res_N']} at T = {T} "
+            f"vs the 10 px pool at t = {T}")
+        p2 = pool(first, C["res_N"], T, 5001, resolution=2)
+        pb = main_pools[first]
+        cmp_ = compare(window(pb["tracks"], T), window(p2["tracks"], T), T, np.random.default_rng(5001))
+        out["resolution"] = {"genome": first, "t": T, "a": "10 px cells (main pool)", "b": "20 px cells",
+                             "pool_r2": strip(p2), "pool_r1_N": pb["N"], "comparison": cmp_,
+                             "cost_ratio_r2_over_r1": p2["cpu_per_cycle"] / pb["cpu_per_cycle"]}
+        log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, σ_circ diff "
+            f"{cmp_['sigma_circ']['diff']:+.1f} ± {cmp_['sigma_circ']['se']:.1f}; 20 px costs "
+            f"x{out['resolution']['cost_ratio_r2_over_r1']:.2f}")
 
     if "ranking" not in skip:
         gs = ranking_genomes(C["rank_random"])
