@@ -37,7 +37,10 @@ class SweepStats:
 
 class Simulation:
     def __init__(self, model, sampler: str = "boundary", seed: Optional[int] = None,
-                 cc3d_version: Optional[str] = None, output_dir: Optional[str] = None):
+                 cc3d_version: Optional[str] = None, output_dir: Optional[str] = None,
+                 length_constraint_float32: Optional[bool] = None):
+        """``length_constraint_float32``: None follows the version; True/False forces
+        LengthConstraint's float32 / double arithmetic (everything else of the version kept)."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; choose one of {', '.join(SAMPLERS)}")
         self.model = model
@@ -45,6 +48,10 @@ class Simulation:
         self.output_dir = output_dir
         potts = model.potts
         self.semantics = Semantics.for_version(cc3d_version or model.cc3d_version)
+        if length_constraint_float32 is not None:
+            import dataclasses
+            self.semantics = dataclasses.replace(self.semantics,
+                                                 length_constraint_precision_override=bool(length_constraint_float32))
         self.lattice = Lattice(potts.dim, potts.boundary)
         self.n_types = max(t.id for t in model.cell_types) + 1
         self.type_names = {t.id: t.name for t in model.cell_types}

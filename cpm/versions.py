@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import Optional
 
 NEWEST = (4, 8, 0)
 
@@ -27,6 +28,9 @@ def parse_version(v) -> tuple[int, int, int]:
 @dataclass(frozen=True)
 class Semantics:
     version: tuple[int, int, int]
+    # None: as the version does; True/False: force LengthConstraint's float32 (CompuCell3D
+    # <= 4.4) or double path with everything else of the version kept (precision studies)
+    length_constraint_precision_override: Optional[bool] = None
 
     @classmethod
     def for_version(cls, v) -> "Semantics":
@@ -48,6 +52,8 @@ class Semantics:
 
     @property
     def length_constraint_float32(self) -> bool:
+        if self.length_constraint_precision_override is not None:
+            return self.length_constraint_precision_override
         return self.version <= (4, 4, 0)
 
     def rng_kind(self, requested) -> str:

@@ -116,6 +116,7 @@ class RunTask:
     count_violations: bool = False          # exact sampler + per-attempt record (slow): violating copies
     connectivity_check_every: int = 0
     resolution: int = 1                     # pixels per µm (cpm.evolution.resolution); 1: the paper's
+    length_constraint_float32: Optional[bool] = None   # None: as the version; True/False forces it
     tag: object = None                      # caller's label (evaluate_many)
 
 
@@ -184,7 +185,8 @@ def build_simulation(task: RunTask):
     potts = dataclasses.replace(base.potts, dim=lay.dims, steps=steps_for_cycles(task.cycles), random_seed=None)
     model = dataclasses.replace(base, potts=potts, initializers=[])
     sampler = "exact" if task.count_violations else task.sampler
-    sim = Simulation(model, sampler=sampler, seed=task.seed, cc3d_version=task.cc3d_version or PROJECT_VERSION)
+    sim = Simulation(model, sampler=sampler, seed=task.seed, cc3d_version=task.cc3d_version or PROJECT_VERSION,
+                     length_constraint_float32=task.length_constraint_float32)
     sim.warm_up()
     apply_pif_boxes(sim, pif_boxes(lay))
     mod = steppable_module()

@@ -251,3 +251,18 @@ def test_vanishing_one_pixel_cell(version):
     dE, per = sim.delta_energy(tgt, 0)
     sim.set_pixels([tgt], 0)
     assert per[0] == pytest.approx(lc.total(sim) - e0, abs=1e-6) and per[0] != 0.0
+
+
+def test_precision_override_keeps_the_rest_of_the_version():
+    """length_constraint_float32 forces the float32 or double path; the version's other
+    semantics (here 4.2.4's MCS-0 sweep and Legacy stream) stay."""
+    by_type = {1: (7.0, 3.0, 2.0), 2: (4.5, 1.7, 3.0)}
+    model = make_model((14, 13, 1), ("NoFlux",) * 3, [volume(target=12.0, lam=1.0), length_plugin(by_type)])
+    for forced, want in ((None, True), (False, False), (True, True)):
+        sim = Simulation(model, sampler="exact", seed=1, cc3d_version="4.2.4", length_constraint_float32=forced)
+        lc = next(tk.owner for tk in sim.term_kernels if tk.name == "LengthConstraint")
+        assert lc.float32 is want and sim.semantics.length_constraint_float32 is want
+        assert sim.semantics.sweep_at_mcs0 and sim.rng_kind == "knuth"
+    sim = Simulation(model, sampler="exact", seed=1, cc3d_version="4.8", length_constraint_float32=True)
+    assert next(tk.owner for tk in sim.term_kernels if tk.name == "LengthConstraint").float32
+    assert not sim.semantics.sweep_at_mcs0
