@@ -46,13 +46,13 @@ CONFIG = {
     "full": dict(
         est_genomes=[("hand-crafted-right", 1001), ("evolved-1", 1002)], est_N=32, est_T=50,
         est_K=[1, 2, 4, 10], est_t=[2, 5, 10, 20, 50], draws=4000,
-        exact_N=24, exact_T=5, v48_N=32, v48_T=10, res_N=16, res_T=10,
+        exact_N=24, exact_T=5, v48_N=32, v48_T=10, res_N=16, res_T=10, prec_N=32, prec_T=10,
         rank_random=5, rank_N=16, rank_T=20, rank_K=[1, 2, 4, 8], rank_t=[2, 5, 10, 20], rank_draws=2000,
         engine_L=[200, 400, 800], engine_seeds=24, engine_mcs=300),
     "quick": dict(
         est_genomes=[("hand-crafted-right", 1001)], est_N=8, est_T=10,
         est_K=[1, 2, 4], est_t=[2, 5, 10], draws=500,
-        exact_N=3, exact_T=2, v48_N=6, v48_T=5, res_N=3, res_T=3,
+        exact_N=3, exact_T=2, v48_N=6, v48_T=5, res_N=3, res_T=3, prec_N=4, prec_T=3,
         rank_random=2, rank_N=4, rank_T=5, rank_K=[1, 2, 4], rank_t=[2, 5], rank_draws=300,
         engine_L=[200, 400], engine_seeds=3, engine_mcs=60),
 }
@@ -69,15 +69,17 @@ def log(msg: str) -> None:
 
 # ---------------------------------------------------------------------------------- pools
 def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary", version=None,
-         resolution: int = 1) -> dict:
+         resolution: int = 1, lc_float32=None) -> dict:
     """N runs of ``cycles`` cycles; cached per run.  Returns tracks (N, cycles+1, 2) in µm,
     cpu (N,) CPU seconds per run and sweeps (N,) wall seconds inside the kernel.
-    ``resolution``: pixels per µm (2: 20 px cells, cpm.evolution.resolution; zone 800 px)."""
+    ``resolution``: pixels per µm (2: 20 px cells, cpm.evolution.resolution; zone 800 px).
+    ``lc_float32``: None as the version, else force LengthConstraint's float32 / double path."""
     from cpm.evolution.genome import resolve_genome
     from cpm.evolution.replicates import RunTask, run_task, warm_up
     from cpm.rng import derive_seed
     g, _ = resolve_genome(genome)
-    key = f"{g}_{sampler}_{version or '4.2.4'}_T{cycles}_s{seed}" + (f"_r{resolution}" if resolution != 1 else "")
+    key = f"{g}_{sampler}_{version or '4.2.4'}_T{cycles}_s{seed}" + (f"_r{resolution}" if resolution != 1 else "") \
+        + ("" if lc_float32 is None else f"_lc{32 if lc_float32 else 64}")
     d = CACHE / key
     d.mkdir(parents=True, exist_ok=True)
     tracks, cpu, sweeps, evals = [], [], [], []
@@ -86,7 +88,8 @@ def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary",
         if not f.exists():
             warm_up(version, sampler)                    # compile outside the timed run
             task = RunTask(genome=str(g), cycles=cycles, seed=derive_seed(seed, l), index=l,
-                           cc3d_version=version, sampler=sampler, zone=400 * resolution, resolution=resolution)
+                           cc3d_version=version, sampler=sampler, zone=400 * resolution, resolution=resolution,
+                           length_constraint_float32=lc_float32)
             c0 = time.process_time()
             r = run_task(task)
             c = time.process_time() - c0
@@ -100,7 +103,8 @@ def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary",
     cpu = np.array(cpu)
     steps = (4 * cycles + 1) * 100
     return {"genome": str(g), "name": genome, "seed": seed, "N": n, "T": cycles, "sampler": sampler,
-            "cc3d_version": version or "4.2.4", "resolution": resolution, "tracks": tr, "cpu": cpu,
+            "cc3d_version": version or "4.2.4", "resolution": resolution, "lc_float32": lc_float32,
+            "tracks": tr, "cpu": cpu,
             # CPU seconds per actuation cycle (400 MCS) per run, from CPU per MCS
             "cpu_per_cycle": float(cpu.sum() / (n * steps) * CYCLE_MCS),
             "sweep_per_cycle": float(np.sum(sweeps) / (n * steps) * CYCLE_MCS),
@@ -473,13 +477,15 @@ def report(out: dict) -> str:
                      f"| {mark('sigma_plain', fmt(row['rmse_sigma_plain']))} | {row['bias_D_per_cycle']:+.3f} "
                      f"| {row['bias_sigma_circ']:+.2f} | {fr} |")
         L.append("")
-    for key, label in (("sampler", "sampler"), ("version", "semantics"), ("resolution", "resolution")):
+    for key, label in (("sampler", "sampler"), ("version", "semantics"), ("precision", "precision"),
+                       ("resolution", "resolution")):
         c = out.get(key)
         if not c:
             continue
-        pb = c.get("exact_pool") or c.get("pool_48") or c.get("pool_r2")
-        ratio = c.get("cost_ratio_exact_over_boundary") or c.get("cost_ratio_48_over_424") or c.get("cost_ratio_r2_over_r1")
-        na = c.get("boundary_pool_N") or c.get("pool_424_N") or c.get("pool_r1_N")
+        pb = c.get("exact_pool") or c.get("pool_48") or c.get("pool_r2") or c.get("pool_double")
+        ratio = (c.get("cost_ratio_exact_over_boundary") or c.get("cost_ratio_48_over_424")
+                 or c.get("cost_ratio_r2_over_r1") or c.get("cost_ratio_double_over_float32"))
+        na = c.get("boundary_pool_N") or c.get("pool_424_N") or c.get("pool_r1_N") or c.get("pool_float32_N")
         L.append(f"**{label}**: {c['genome']}, window t = {c['t']} cycles; a = {c['a']} (N = {na}), "
                  f"b = {c['b']} (N = {pb['N']} runs at T = {pb['T']}, master seed {pb['seed']}, "
                  f"{pb['cpu_per_cycle']:.3f} CPU s per cycle per run; cost ratio b/a = {ratio:.2f}).\n")
@@ -556,7 +562,7 @@ def main(argv=None):
     ap.add_argument("--json", default=str(ROOT / "out" / "bench" / "accuracy_vs_time.json"))
     ap.add_argument("--plot", default=None, help="PNG path (default: docs/figures/accuracy_vs_time.png, "
                                                  "out/bench/accuracy_vs_time_quick.png with --quick)")
-    ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,resolution,ranking,retime")
+    ap.add_argument("--skip", default="", help="comma-separated parts to skip: engine,estimates,sampler,version,precision,resolution,ranking,retime")
     ap.add_argument("--report", action="store_true",
                     help="only print the markdown tables of --json and redraw the plot (no simulation)")
     a = ap.parse_args(argv)
@@ -626,6 +632,20 @@ def main(argv=None):
                           "cost_ratio_48_over_424": p8["cpu_per_cycle"] / pb["cpu_per_cycle"]}
         log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, F diff "
             f"{cmp_['F']['diff']:+.3f} ± {cmp_['F']['se']:.3f}")
+
+    if "precision" not in skip and first in main_pools:
+        T = C["prec_T"]
+        log(f"1e. precision: 4.2.4 with LengthConstraint in double, pool N = {C['prec_N']} at T = {T}, vs the "
+            f"4.2.4 (float32) pool at t = {T}")
+        pd = pool(first, C["prec_N"], T, 6001, lc_float32=False)
+        pb = main_pools[first]
+        cmp_ = compare(window(pb["tracks"], T), window(pd["tracks"], T), T, np.random.default_rng(6001))
+        out["precision"] = {"genome": first, "t": T, "a": "4.2.4, LengthConstraint float32 (main pool)",
+                            "b": "4.2.4, LengthConstraint double", "pool_double": strip(pd),
+                            "pool_float32_N": pb["N"], "comparison": cmp_,
+                            "cost_ratio_double_over_float32": pd["cpu_per_cycle"] / pb["cpu_per_cycle"]}
+        log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, σ_circ diff "
+            f"{cmp_['sigma_circ']['diff']:+.1f} ± {cmp_['sigma_circ']['se']:.1f}")
 
     if "resolution" not in skip and first in main_pools:
         T = C["res_T"]
