@@ -56,6 +56,17 @@ CONFIG = {
         rank_random=2, rank_N=4, rank_T=5, rank_K=[1, 2, 4], rank_t=[2, 5], rank_draws=300,
         engine_L=[200, 400], engine_seeds=3, engine_mcs=60),
 }
+# one pool b against the main pool a of the first estimate genome, read at the same window:
+# (JSON key, what, CONFIG prefix of N and T, master seed, pool() arguments, label a, label b)
+PAIRS = (
+    ("sampler", "1b. sampler: CompuCell3D's exact stream", "exact", 2001, dict(sampler="exact"),
+     "boundary (main pool)", "exact"),
+    ("version", "1c. semantics: 4.8", "v48", 3001, dict(version="4.8"), "4.2.4 (main pool)", "4.8"),
+    ("precision", "1d. precision: 4.2.4 with LengthConstraint in double", "prec", 6001, dict(lc_float32=False),
+     "4.2.4, LengthConstraint float32 (main pool)", "4.2.4, LengthConstraint double"),
+    ("resolution", "1e. resolution: 20 px cells (2 px per µm, parameters rescaled)", "res", 5001,
+     dict(resolution=2), "10 px cells (main pool)", "20 px cells"),
+)
 RANK_NAMED = ["two-cell", "evolved-1", "evolved-2", "evolved-3", "evolved-4", "hand-crafted", "hand-crafted-right"]
 RANK_SEED = 4000                    # genome i of the ranking set: master seed RANK_SEED + i
 RANDOM_GENOME_SEED = 7              # numpy Generator seed for the random genomes
@@ -477,15 +488,12 @@ def report(out: dict) -> str:
                      f"| {mark('sigma_plain', fmt(row['rmse_sigma_plain']))} | {row['bias_D_per_cycle']:+.3f} "
                      f"| {row['bias_sigma_circ']:+.2f} | {fr} |")
         L.append("")
-    for key, label in (("sampler", "sampler"), ("version", "semantics"), ("precision", "precision"),
-                       ("resolution", "resolution")):
+    for key, *_ in PAIRS:
         c = out.get(key)
         if not c:
             continue
-        pb = c.get("exact_pool") or c.get("pool_48") or c.get("pool_r2") or c.get("pool_double")
-        ratio = (c.get("cost_ratio_exact_over_boundary") or c.get("cost_ratio_48_over_424")
-                 or c.get("cost_ratio_r2_over_r1") or c.get("cost_ratio_double_over_float32"))
-        na = c.get("boundary_pool_N") or c.get("pool_424_N") or c.get("pool_r1_N") or c.get("pool_float32_N")
+        label = key
+        pb, ratio, na = c["pool_b"], c["cost_ratio_b_over_a"], c["pool_a_N"]
         L.append(f"**{label}**: {c['genome']}, window t = {c['t']} cycles; a = {c['a']} (N = {na}), "
                  f"b = {c['b']} (N = {pb['N']} runs at T = {pb['T']}, master seed {pb['seed']}, "
                  f"{pb['cpu_per_cycle']:.3f} CPU s per cycle per run; cost ratio b/a = {ratio:.2f}).\n")
@@ -608,58 +616,18 @@ def main(argv=None):
         out["estimates"] = est
 
     first = C["est_genomes"][0][0]
-    if "sampler" not in skip and first in main_pools:
-        T = C["exact_T"]
-        log(f"1b. sampler: exact pool N = {C['exact_N']} at T = {T} vs the boundary pool at t = {T}")
-        pe = pool(first, C["exact_N"], T, 2001, sampler="exact")
-        pb = main_pools[first]
-        cmp_ = compare(window(pb["tracks"], T), window(pe["tracks"], T), T, np.random.default_rng(2001))
-        out["sampler"] = {"genome": first, "t": T, "a": "boundary (main pool)", "b": "exact", "exact_pool": strip(pe),
-                          "boundary_pool_N": pb["N"], "comparison": cmp_,
-                          "cost_ratio_exact_over_boundary": pe["cpu_per_cycle"] / pb["cpu_per_cycle"]}
+    for key, what, cfg, seed, kw, label_a, label_b in PAIRS:
+        if key in skip or first not in main_pools:
+            continue
+        T, N = C[f"{cfg}_T"], C[f"{cfg}_N"]
+        log(f"{what}: pool N = {N} at T = {T} vs the main pool read at t = {T}")
+        pa, pb = main_pools[first], pool(first, N, T, seed, **kw)
+        cmp_ = compare(window(pa["tracks"], T), window(pb["tracks"], T), T, np.random.default_rng(seed))
+        ratio = pb["cpu_per_cycle"] / pa["cpu_per_cycle"]
+        out[key] = {"genome": first, "t": T, "a": label_a, "b": label_b, "pool_b": strip(pb), "pool_a_N": pa["N"],
+                    "comparison": cmp_, "cost_ratio_b_over_a": ratio}
         log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, σ_circ diff "
-            f"{cmp_['sigma_circ']['diff']:+.1f} ± {cmp_['sigma_circ']['se']:.1f}; exact costs "
-            f"x{out['sampler']['cost_ratio_exact_over_boundary']:.1f}")
-
-    if "version" not in skip and first in main_pools:
-        T = C["v48_T"]
-        log(f"1c. semantics: 4.8 pool N = {C['v48_N']} at T = {T} vs the 4.2.4 pool at t = {T}")
-        p8 = pool(first, C["v48_N"], T, 3001, version="4.8")
-        pb = main_pools[first]
-        cmp_ = compare(window(pb["tracks"], T), window(p8["tracks"], T), T, np.random.default_rng(3001))
-        out["version"] = {"genome": first, "t": T, "a": "4.2.4 (main pool)", "b": "4.8", "pool_48": strip(p8),
-                          "pool_424_N": pb["N"], "comparison": cmp_,
-                          "cost_ratio_48_over_424": p8["cpu_per_cycle"] / pb["cpu_per_cycle"]}
-        log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, F diff "
-            f"{cmp_['F']['diff']:+.3f} ± {cmp_['F']['se']:.3f}")
-
-    if "precision" not in skip and first in main_pools:
-        T = C["prec_T"]
-        log(f"1e. precision: 4.2.4 with LengthConstraint in double, pool N = {C['prec_N']} at T = {T}, vs the "
-            f"4.2.4 (float32) pool at t = {T}")
-        pd = pool(first, C["prec_N"], T, 6001, lc_float32=False)
-        pb = main_pools[first]
-        cmp_ = compare(window(pb["tracks"], T), window(pd["tracks"], T), T, np.random.default_rng(6001))
-        out["precision"] = {"genome": first, "t": T, "a": "4.2.4, LengthConstraint float32 (main pool)",
-                            "b": "4.2.4, LengthConstraint double", "pool_double": strip(pd),
-                            "pool_float32_N": pb["N"], "comparison": cmp_,
-                            "cost_ratio_double_over_float32": pd["cpu_per_cycle"] / pb["cpu_per_cycle"]}
-        log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, σ_circ diff "
-            f"{cmp_['sigma_circ']['diff']:+.1f} ± {cmp_['sigma_circ']['se']:.1f}")
-
-    if "resolution" not in skip and first in main_pools:
-        T = C["res_T"]
-        log(f"1d. resolution: 20 px cells (2 px per µm, parameters rescaled) pool N = {C['res_N']} at T = {T} "
-            f"vs the 10 px pool at t = {T}")
-        p2 = pool(first, C["res_N"], T, 5001, resolution=2)
-        pb = main_pools[first]
-        cmp_ = compare(window(pb["tracks"], T), window(p2["tracks"], T), T, np.random.default_rng(5001))
-        out["resolution"] = {"genome": first, "t": T, "a": "10 px cells (main pool)", "b": "20 px cells",
-                             "pool_r2": strip(p2), "pool_r1_N": pb["N"], "comparison": cmp_,
-                             "cost_ratio_r2_over_r1": p2["cpu_per_cycle"] / pb["cpu_per_cycle"]}
-        log(f"   D/t diff {cmp_['D_per_cycle']['diff']:+.3f} ± {cmp_['D_per_cycle']['se']:.3f}, σ_circ diff "
-            f"{cmp_['sigma_circ']['diff']:+.1f} ± {cmp_['sigma_circ']['se']:.1f}; 20 px costs "
-            f"x{out['resolution']['cost_ratio_r2_over_r1']:.2f}")
+            f"{cmp_['sigma_circ']['diff']:+.1f} ± {cmp_['sigma_circ']['se']:.1f}; b costs x{ratio:.2f}")
 
     if "ranking" not in skip:
         gs = ranking_genomes(C["rank_random"])
@@ -688,7 +656,7 @@ def main(argv=None):
     if "retime" not in skip:
         log("4. re-timing: run 0 of each pool again with the current code")
         descs = [e["pool"] for e in est.values()]
-        descs += [out[k][p] for k, p in (("sampler", "exact_pool"), ("version", "pool_48")) if k in out]
+        descs += [out[k]["pool_b"] for k in ("sampler", "version") if k in out]
         if "ranking" in out:
             descs += [{"genome": g["genome"], "sampler": "boundary", "cc3d_version": "4.2.4", "T": C["rank_T"],
                        "seed": g["seed"]} for g in out["ranking"]["genomes"]]
