@@ -117,8 +117,20 @@ def test_same_result_with_1_and_2_workers(tmp_path):
     assert len(h["results"][0]["vectors"]) == cfg["runs"] and "rng_state" in ck
 
 
-def test_same_result_with_dask(tmp_path):
+def _need_local_dask():
+    """Skip (with the reason) where dask is not installed or a LocalCluster cannot start here
+    (no local sockets); a cluster that starts must then give the same evolution."""
     pytest.importorskip("dask.distributed")
+    from dask.distributed import LocalCluster
+    try:
+        LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0").close()
+    except Exception as e:                      # pragma: no cover - environment dependent
+        pytest.skip(f"cannot start a dask LocalCluster here: {e!r}")
+
+
+
+def test_same_result_with_dask(tmp_path):
+    _need_local_dask()
     cfg = stub_cfg(generations=2)
     E.run(cfg, str(tmp_path / "a"), workers=1, progress=False, plots=False)
     E.run(cfg, str(tmp_path / "d"), scheduler="local", progress=False, plots=False)
@@ -128,7 +140,7 @@ def test_same_result_with_dask(tmp_path):
 def test_real_simulation_same_with_dask(tmp_path):
     """The simulation fitness through dask workers (pickled task, kernels loaded in the workers)
     equals the in-process evaluation: population 4, T = 1, K = 1."""
-    pytest.importorskip("dask.distributed")
+    _need_local_dask()
     cfg = E.load_config(CONFIG, {"fitness": "simulation", "population": 4, "generations": 1, "runs": 1,
                                  "cycles": 1})
     E.run(cfg, str(tmp_path / "a"), workers=1, progress=False, plots=False)
