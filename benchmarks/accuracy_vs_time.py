@@ -369,6 +369,14 @@ def tidy_log_axes(ax, y=True):
         axis.set_minor_formatter(NullFormatter())
 
 
+def _legend(plt, markers, rows, ts, cmap, front_label):
+    """Legend handles: a marker per K, a colour per window t, the Pareto front's dashed line."""
+    h = [plt.Line2D([], [], marker=markers[k], ls="", color="gray", label=f"K = {k}")
+         for k in sorted({r["K"] for r in rows})]
+    h += [plt.Line2D([], [], marker="o", ls="", color=cmap(i), label=f"t = {t}") for i, t in enumerate(ts)]
+    return h + [plt.Line2D([], [], ls="--", color="k", label=front_label)]
+
+
 def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -395,11 +403,7 @@ def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
             ax.set_xlabel("CPU seconds per estimate (K·t·s per cycle)"); ax.set_ylabel(label)
             ax.set_title(f"{g}: {label.split(' (')[0]}", fontsize=10)
             ax.grid(True, which="both", alpha=0.3)
-        h = [plt.Line2D([], [], marker=markers[k], ls="", color="gray", label=f"K = {k}")
-             for k in sorted({r["K"] for r in rows})]
-        h += [plt.Line2D([], [], marker="o", ls="", color=cmap(i), label=f"t = {t}") for i, t in enumerate(ts)]
-        h += [plt.Line2D([], [], ls="--", color="k", label="Pareto front")]
-        axes[gi, 0].legend(handles=h, fontsize=7)
+        axes[gi, 0].legend(handles=_legend(plt, markers, rows, ts, cmap, "Pareto front"), fontsize=7)
     rows = rank["rows"]
     ts = sorted({r["t"] for r in rows})
     cmap = plt.get_cmap("viridis", len(ts))
@@ -415,11 +419,7 @@ def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
         ax.set_xlabel("CPU seconds per generation of 32 genomes"); ax.set_ylabel(label)
         ax.set_title(f"ranking of {len(rank['genomes'])} genomes", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-        h = [plt.Line2D([], [], marker=markers[k], ls="", color="gray", label=f"K = {k}")
-             for k in sorted({r["K"] for r in rows})]
-        h += [plt.Line2D([], [], marker="o", ls="", color=cmap(i), label=f"t = {t}") for i, t in enumerate(ts)]
-        h += [plt.Line2D([], [], ls="--", color="k", label="Pareto front (by ρ)")]
-        ax.legend(handles=h, fontsize=7)
+        ax.legend(handles=_legend(plt, markers, rows, ts, cmap, "Pareto front (by ρ)"), fontsize=7)
     ax = axes[-1, 2]
     if engine_rows:
         Ls = [r["L"] for r in engine_rows]

@@ -95,14 +95,13 @@ class Runner:
         """False for a steppable whose step() is the base class's no-op (skipping it is invisible)."""
         return not getattr(getattr(s, "step", None), "__cpm_noop__", False)
 
-    def _quiet(self, mcs, before, after, replay_pending) -> int:
+    def _quiet(self, mcs, acting, replay_pending) -> int:
         """How many MCS from ``mcs`` on can run as one kernel call: no steppable step due, a sweep
         in each (not the skipped MCS 0 of 4.7+), no replay, no per-attempt trace, and no snapshot
         inside the stretch (one may follow its last MCS)."""
         sim = self.sim
         if replay_pending or sim._trace is not None or (mcs == 0 and not self.sweep_at_mcs0):
             return 1
-        acting = [s for s in before + after if self._acts(s)]
         n = 0
         m = mcs
         while m < self.steps and n < self.MAX_BATCH:
@@ -133,6 +132,7 @@ class Runner:
         ordered = before + after
         for s in ordered:
             self._check_frequency(s)
+        acting = [s for s in ordered if self._acts(s)]       # steppables whose step() does something
         t_loop = time.perf_counter()
         try:
             for s in ordered:
@@ -145,7 +145,7 @@ class Runner:
                 if self.stop_requested:
                     break
                 sim.mcs = mcs
-                quiet = self._quiet(mcs, before, after, replay_pending)
+                quiet = self._quiet(mcs, acting, replay_pending)
                 if quiet > 1:
                     # nothing Python-side happens in these MCS: one kernel call for all of them
                     sim.sweeps(quiet)
