@@ -24,7 +24,9 @@ from .cells import CellG, cell_id_of
 from .field import Dim3D, Point3D
 from .iterators import (AnchorFocalPointPlasticityDataList, CellBoundaryPixelList, CellList, CellListByType,
                         CellNeighborListFlex, CellPixelList, ClusterCellList, ClusterList, Clusters,
-                        FocalPointPlasticityDataList, InternalFocalPointPlasticityDataList)
+                        FocalPointPlasticityAnchorList, FocalPointPlasticityDataList,
+                        FocalPointPlasticityInternalLinkList, FocalPointPlasticityLinkList,
+                        InternalFocalPointPlasticityDataList)
 from .plugins import PLUGIN_ATTRIBUTES, plugin_object
 
 _IDENT_OK = __import__("re").compile(r"^\w+$")
@@ -459,6 +461,125 @@ class SteppableBasePy(SteppablePy):
 
     def get_focal_point_plasticity_is_linked(self, cell1, cell2):
         return cell2 in self.get_focal_point_plasticity_neighbor_list(cell1)
+
+    # FPP link API of CompuCell3D 4.x (links as objects), over the plugin's link inventories
+    def _fpp(self):
+        p = self.focal_point_plasticity_plugin
+        if not p:
+            raise AttributeError("FocalPointPlasticity plugin is not loaded (add <Plugin Name=\"FocalPointPlasticity\">)")
+        return p
+
+    @property
+    def fpp_link_inventory(self):
+        return self._fpp().getLinkInventory()
+
+    @property
+    def fpp_internal_link_inventory(self):
+        return self._fpp().getInternalLinkInventory()
+
+    @property
+    def fpp_anchor_inventory(self):
+        return self._fpp().getAnchorInventory()
+
+    def get_focal_point_plasticity_link_list(self):
+        p = self.focal_point_plasticity_plugin
+        return FocalPointPlasticityLinkList(p) if p else None
+
+    def get_focal_point_plasticity_internal_link_list(self):
+        p = self.focal_point_plasticity_plugin
+        return FocalPointPlasticityInternalLinkList(p) if p else None
+
+    def get_focal_point_plasticity_anchor_list(self):
+        p = self.focal_point_plasticity_plugin
+        return FocalPointPlasticityAnchorList(p) if p else None
+
+    def get_fpp_links_by_cell(self, _cell):
+        p = self.focal_point_plasticity_plugin
+        return FocalPointPlasticityLinkList(p, _cell) if p else None
+
+    def get_fpp_internal_links_by_cell(self, _cell):
+        p = self.focal_point_plasticity_plugin
+        return FocalPointPlasticityInternalLinkList(p, _cell) if p else None
+
+    def get_fpp_anchors_by_cell(self, _cell):
+        p = self.focal_point_plasticity_plugin
+        return FocalPointPlasticityAnchorList(p, _cell) if p else None
+
+    def new_fpp_link(self, initiator, initiated, lambda_distance, target_distance=0.0, max_distance=0.0):
+        p = self.focal_point_plasticity_plugin
+        if not p:
+            return None
+        p.createFocalPointPlasticityLink(initiator, initiated, lambda_distance, target_distance, max_distance)
+        return p.getLinkInventory().getLinkByCells(initiator, initiated)
+
+    def new_fpp_internal_link(self, initiator, initiated, lambda_distance, target_distance=0.0, max_distance=0.0):
+        p = self.focal_point_plasticity_plugin
+        if not p:
+            return None
+        p.createInternalFocalPointPlasticityLink(initiator, initiated, lambda_distance, target_distance,
+                                                 max_distance)
+        return p.getInternalLinkInventory().getLinkByCells(initiator, initiated)
+
+    def new_fpp_anchor(self, cell, lambda_distance, target_distance=0.0, max_distance=0.0, x=0.0, y=0.0, z=0.0,
+                       pt=None):
+        p = self.focal_point_plasticity_plugin
+        if not p:
+            return None
+        if pt is not None:
+            x, y, z = pt.x, pt.y, pt.z
+        anchor_id = int(p.createAnchor(cell, lambda_distance, target_distance, max_distance, x, y, z))
+        return p.getAnchorInventory().getAnchor(cell, anchor_id)
+
+    def delete_fpp_link(self, _link):
+        p = self._fpp()
+        obj0 = _link.getObj0()
+        if p.getAnchorInventory().getAnchor(obj0, _link.getAnchorId()) == _link:
+            p.deleteAnchor(obj0, _link.getAnchorId())
+        elif p.getInternalLinkInventory().getLinkByCells(obj0, _link.getObj1()) == _link:
+            p.deleteInternalFocalPointPlasticityLink(obj0, _link.getObj1())
+        else:
+            p.deleteFocalPointPlasticityLink(obj0, _link.getObj1())
+
+    def remove_all_cell_fpp_links(self, _cell, links=False, internal_links=False, anchors=False):
+        self._fpp()
+        if not any([links, internal_links, anchors]):
+            links, internal_links, anchors = True, True, True
+        if links:
+            self.fpp_link_inventory.removeCellLinks(_cell)
+        if internal_links:
+            self.fpp_internal_link_inventory.removeCellLinks(_cell)
+        if anchors:
+            self.fpp_anchor_inventory.removeCellLinks(_cell)
+
+    def get_number_of_fpp_links(self):
+        return int(self.fpp_link_inventory.getLinkInventorySize())
+
+    def get_number_of_fpp_internal_links(self):
+        return int(self.fpp_internal_link_inventory.getLinkInventorySize())
+
+    def get_number_of_fpp_anchors(self):
+        return int(self.fpp_anchor_inventory.getLinkInventorySize())
+
+    def get_fpp_link_by_cells(self, cell1, cell2):
+        return self.fpp_link_inventory.getLinkByCells(cell1, cell2)
+
+    def get_fpp_internal_link_by_cells(self, cell1, cell2):
+        return self.fpp_internal_link_inventory.getLinkByCells(cell1, cell2)
+
+    def get_fpp_anchor_by_cell_and_id(self, cell, anchor_id):
+        return self.fpp_anchor_inventory.getAnchor(cell, anchor_id)
+
+    def get_fpp_linked_cells(self, _cell):
+        return self.fpp_link_inventory.getLinkedCells(_cell)
+
+    def get_fpp_internal_linked_cells(self, _cell):
+        return self.fpp_internal_link_inventory.getLinkedCells(_cell)
+
+    def get_number_of_fpp_junctions_by_type(self, _cell, _type):
+        return int(self.fpp_link_inventory.getNumberOfJunctionsByType(_cell, _type))
+
+    def get_number_of_fpp_internal_junctions_by_type(self, _cell, _type):
+        return int(self.fpp_internal_link_inventory.getNumberOfJunctionsByType(_cell, _type))
 
     def set_focal_point_plasticity_parameters(self, cell, n_cell=None, lambda_distance=None,
                                               target_distance=None, max_distance=None):

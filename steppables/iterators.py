@@ -8,7 +8,8 @@
 * :class:`CellNeighborListFlex`: (neighbour or None for Medium, common surface area)
   pairs from the NeighborTracker handle.
 * :class:`FocalPointPlasticityDataList` and the internal/anchor variants: snapshots of
-  the FPP plugin's link data for one cell.
+  the FPP plugin's link data for one cell; :class:`FocalPointPlasticityLinkList` and the
+  internal/anchor variants: the link handles (all, or one cell's).
 * :class:`CellPixelList`, :class:`CellBoundaryPixelList`: pixels of one cell.
 """
 from __future__ import annotations
@@ -255,8 +256,74 @@ class CellBoundaryPixelList:
         return self.numberOfPixels()
 
 
+# ---------------------------------------------------------------- FPP link lists (CompuCell3D 4.x link API)
+class _FPPLinkListBase:
+    """Every link of one kind, or one cell's links (``cell``): live over the plugin's inventory
+    (``len()`` counts them now; iterating yields the link handles)."""
+    _inventory = "getLinkInventory"
+
+    def __init__(self, fpp_plugin, cell=None):
+        if fpp_plugin is None:
+            raise AttributeError("FocalPointPlasticity plugin is not loaded")
+        self._cell = cell
+        inv = getattr(fpp_plugin, self._inventory)()
+        self._inv = inv if cell is None else inv.getCellLinkInventory(cell)
+
+    @property
+    def cell(self):
+        return self._cell
+
+    def __len__(self):
+        return int(self._inv.getLinkInventorySize())
+
+    def __iter__(self):
+        return iter(list(self._inv))
+
+
+class FocalPointPlasticityLinkList(_FPPLinkListBase):
+    _inventory = "getLinkInventory"
+
+
+class FocalPointPlasticityInternalLinkList(_FPPLinkListBase):
+    _inventory = "getInternalLinkInventory"
+
+
+class FocalPointPlasticityAnchorList(_FPPLinkListBase):
+    _inventory = "getAnchorInventory"
+
+
+FocalPointPlasticityLinkListItr = FocalPointPlasticityInternalLinkListItr = FocalPointPlasticityAnchorListItr = iter
+
+# CompuCell3D's iterator classes: the lists here are plain Python iterables, so these are iter()
+CellListIterator = CellListByTypeIterator = ClusterListIterator = ClustersIterator = iter
+ClusterCellListIterator = CompartmentListIterator = CellNeighborIteratorFlex = iter
+CellPixelIterator = CellBoundaryPixelIterator = iter
+
+
+def _tracker_list(name, plugin):
+    class _NotYet:
+        def __init__(self, *args, **kwargs):
+            raise NotImplementedError(f"{name}: the {plugin} plugin is not supported yet by cpm's CompuCell3D layer")
+    _NotYet.__name__ = _NotYet.__qualname__ = name
+    return _NotYet
+
+
+ElasticityDataList = _tracker_list("ElasticityDataList", "ElasticityTracker")
+ElasticityDataIterator = _tracker_list("ElasticityDataIterator", "ElasticityTracker")
+PlasticityDataList = _tracker_list("PlasticityDataList", "PlasticityTracker")
+PlasticityDataIterator = _tracker_list("PlasticityDataIterator", "PlasticityTracker")
+EnergyDataList = _tracker_list("EnergyDataList", "EnergyFunctionCalculator (energy records)")
+EnergyDataListIterator = _tracker_list("EnergyDataListIterator", "EnergyFunctionCalculator (energy records)")
+
+
 __all__ = ["CellList", "CellListByType", "ClusterList", "Clusters", "ClusterCellList", "CompartmentList",
            "CellNeighborListFlex", "FocalPointPlasticityDataList", "InternalFocalPointPlasticityDataList",
            "AnchorFocalPointPlasticityDataList", "FocalPointPlasticityDataIterator",
            "InternalFocalPointPlasticityDataIterator", "AnchorFocalPointPlasticityDataIterator",
-           "CellPixelList", "CellBoundaryPixelList"]
+           "CellPixelList", "CellBoundaryPixelList",
+           "FocalPointPlasticityLinkList", "FocalPointPlasticityInternalLinkList", "FocalPointPlasticityAnchorList",
+           "FocalPointPlasticityLinkListItr", "FocalPointPlasticityInternalLinkListItr",
+           "FocalPointPlasticityAnchorListItr", "CellListIterator", "CellListByTypeIterator", "ClusterListIterator",
+           "ClustersIterator", "ClusterCellListIterator", "CompartmentListIterator", "CellNeighborIteratorFlex",
+           "CellPixelIterator", "CellBoundaryPixelIterator", "ElasticityDataList", "ElasticityDataIterator",
+           "PlasticityDataList", "PlasticityDataIterator", "EnergyDataList", "EnergyDataListIterator"]

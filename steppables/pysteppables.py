@@ -3,15 +3,21 @@
 ``from cc3d.core.PySteppables import *`` gives the steppable base classes, the
 iterators (``FocalPointPlasticityDataList``, ``CellList`` ...), ``CompuCellSetup``,
 ``CompuCell``, ``np`` and the other names CompuCell3D's module exposes that project
-scripts rely on.
+scripts rely on (typing names, ``contextmanager``, the ``cc3d.core.enums`` constants);
+the classes of features this engine lacks (service steppables, SBML, extra fields)
+raise NotImplementedError naming the feature when used.
 """
 import itertools
 import re
 import types
 from collections import OrderedDict
+from contextlib import contextmanager
 from copy import deepcopy
+from dataclasses import dataclass
+from enum import Enum
 from math import sqrt
 from pathlib import Path
+from typing import Literal, Optional, TextIO, Union
 
 import numpy as np
 
@@ -19,6 +25,7 @@ from . import compucell as CompuCell
 from . import compucellsetup as CompuCellSetup
 from .base import (CellTypeFetcher, MitosisSteppableBase, MitosisSteppableClustersBase, PlotWindowDummy,
                    RunBeforeMCSSteppableBasePy, SecretionBasePy, SteppableBasePy, SteppablePy)
+from .compucellsetup import extract_type_names_and_ids
 from .iterators import *  # noqa: F401,F403
 from .xmlsteer import XMLElemAdapter
 from cc3dml.xmlutils import ElementCC3D
@@ -45,3 +52,41 @@ def hill(x, l, n):
 
 def mm(x, k, d):
     return k * x / (d + x)
+
+
+# cc3d.core.enums (star-imported by CompuCell3D's PySteppables)
+(LEGACY_FORMAT, CSV_FORMAT) = range(0, 2)
+(STOP_STATE, RUN_STATE, STEP_STATE, PAUSE_STATE) = list(range(0, 4))
+GRAPHICS_WINDOW_LABEL, PLOT_WINDOW_LABEL, STEERING_PANEL_LABEL, MESSAGE_WINDOW_LABEL = (
+    "Graphics", "Plot", "Steering_Panel", "Message")
+FIELD_NUMBER_TO_FIELD_TYPE_MAP = {
+    CELL_FIELD: "CellField", CON_FIELD: "ConField", SCALAR_FIELD: "ScalarField",
+    SCALAR_FIELD_CELL_LEVEL: "ScalarFieldCellLevel", VECTOR_FIELD: "VectorField",
+    VECTOR_FIELD_CELL_LEVEL: "VectorFieldCellLevel", SCALAR_FIELD_NPY: "ScalarField",
+    VECTOR_FIELD_NPY: "VectorField", CUSTOM_FIELD: "CustomVis", SHARED_SCALAR_NUMPY_FIELD: "ConField",
+    SHARED_VECTOR_NUMPY_FIELD: "VectorField",
+}
+
+
+class SimType(Enum):
+    AUTOMATED = "Auto"
+    THREADED = "Thread"
+    SERVICE = "Service"
+
+
+def _not_yet(name, feature):
+    class _NotYet:
+        def __init__(self, *args, **kwargs):
+            raise NotImplementedError(f"{name}: {feature} is not supported yet by cpm's CompuCell3D layer")
+    _NotYet.__name__ = _NotYet.__qualname__ = name
+    return _NotYet
+
+
+ServiceSteppableBasePy = _not_yet("ServiceSteppableBasePy", "service-mode steppables")
+CC3DServiceSteppableBasePy = _not_yet("CC3DServiceSteppableBasePy", "service-mode steppables")
+ExtraFieldAdapter = _not_yet("ExtraFieldAdapter", "extra visualisation fields")
+FieldFetcher = _not_yet("FieldFetcher", "chemical and extra fields (self.field)")
+GlobalSBMLFetcher = _not_yet("GlobalSBMLFetcher", "SBML models")
+SBMLSolverHelper = _not_yet("SBMLSolverHelper", "SBML models")
+MaBoSSHelper = _not_yet("MaBoSSHelper", "MaBoSS models")
+SteeringParam = _not_yet("SteeringParam", "the steering panel (add_steering_param works headless)")
