@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import compucellsetup as _setup
-from .cells import CellG, cell_id_of
+from .cells import CellG, NotSupportedYet, cell_id_of
 from .field import Dim3D, Point3D
 from .iterators import (AnchorFocalPointPlasticityDataList, CellBoundaryPixelList, CellList, CellListByType,
                         CellNeighborListFlex, CellPixelList, ClusterCellList, ClusterList, Clusters,
@@ -134,6 +134,8 @@ class SteppableBasePy(SteppablePy):
         self.plot_dict = {}
         self.msg_dict = {}
         self.shared_steppable_vars = {}
+        self.plugin_init_dict, self.steppable_init_dict = {}, {}
+        self.tracking_field_vis_dict, self.tracking_plot_dict = {}, {}
         for attr in _PLUGIN_ATTRS:
             setattr(self, attr, None)
         self.clonable_attribute_names = ["lambdaVolume", "targetVolume", "targetSurface", "lambdaSurface", "type",
@@ -398,6 +400,80 @@ class SteppableBasePy(SteppablePy):
     distanceBetweenCells = distance_between_cells
     invariantDistanceBetweenCells = invariant_distance_between_cells
 
+    invariantDistanceVectorInteger = invariant_distance_vector_integer
+
+    def unconditional_invariant_distance_vector(self, p1, p2):
+        """As invariant_distance_vector, taking every axis as periodic (CompuCell3D's 'unconditional')."""
+        v = self.distance_vector(p1, p2)
+        for i, n in enumerate(self.dim):
+            v[i] = v[i] - n * round(v[i] / n)
+        return v
+
+    unconditionalInvariantDistanceVector = unconditional_invariant_distance_vector
+
+    def unconditional_invariant_distance_vector_integer(self, p1, p2):
+        return np.rint(self.unconditional_invariant_distance_vector(p1, p2)).astype(float)
+
+    unconditionalInvariantDistanceVectorInteger = unconditional_invariant_distance_vector_integer
+
+    @staticmethod
+    def point3d_to_tuple(pt):
+        return pt.x, pt.y, pt.z
+
+    @staticmethod
+    def numpy_to_point_3d(array):
+        return Point3D(array[0], array[1], array[2])
+
+    numpyToPoint3D = numpy_to_point_3d
+
+    @staticmethod
+    def point_3d_to_numpy(pt):
+        return np.array([float(pt.x), float(pt.y), float(pt.z)])
+
+    point3DToNumpy = point_3d_to_numpy
+
+    @staticmethod
+    def fetch_attribute(cell, attrib_name):
+        try:
+            return cell.dict[attrib_name]
+        except KeyError:
+            try:
+                return getattr(cell, attrib_name)
+            except AttributeError:
+                raise KeyError(f"Could not locate attribute: {attrib_name} in a cell object") from None
+
+    # ------------------------------------------------------------------ parameter scans (none in cpm)
+    def parameter_scan_main_output_folder(self):
+        return None        # not a parameter-scan run (CompuCell3D answers None then too)
+
+    def open_file_in_parameter_scan_main_output_folder(self, file_name, mode="w", **kwds):
+        return None, None
+
+    def initialize_automatic_tasks(self):
+        pass
+
+    def perform_automatic_tasks(self):
+        pass
+
+    # ------------------------------------------------------------------ fields cpm does not have
+    @property
+    def field(self):
+        raise NotSupportedYet("self.field: chemical and extra fields are not supported yet by cpm's CompuCell3D layer")
+
+    @property
+    def raw_field(self):
+        raise NotSupportedYet("self.raw_field: chemical and extra fields are not supported yet by cpm's "
+                              "CompuCell3D layer")
+
+    @property
+    def sbml(self):
+        raise NotSupportedYet("self.sbml: SBML models are not supported yet by cpm's CompuCell3D layer")
+
+    @property
+    def specs(self):
+        raise NotSupportedYet("self.specs: core specifications built in Python are not supported yet by cpm's "
+                              "CompuCell3D layer")
+
     # ------------------------------------------------------------------ trackers and plugins
     def get_cell_neighbor_data_list(self, cell):
         if not self.neighbor_tracker_plugin:
@@ -461,6 +537,32 @@ class SteppableBasePy(SteppablePy):
 
     def get_focal_point_plasticity_is_linked(self, cell1, cell2):
         return cell2 in self.get_focal_point_plasticity_neighbor_list(cell1)
+
+    def get_focal_point_plasticity_initiator(self, cell1, cell2):
+        if not self.get_focal_point_plasticity_is_linked(cell1, cell2):
+            return None
+        link = self.get_fpp_link_by_cells(cell1, cell2)
+        return None if link is None else link.getObj0()
+
+    def get_focal_point_plasticity_internal_neighbor_list(self, cell):
+        if not self.focal_point_plasticity_plugin:
+            return []
+        return list(self.get_fpp_internal_linked_cells(cell))
+
+    def get_focal_point_plasticity_num_internal_neighbors(self, cell):
+        return len(self.get_fpp_internal_linked_cells(cell))
+
+    def get_focal_point_plasticity_is_internally_linked(self, cell1, cell2):
+        if not self.focal_point_plasticity_plugin:
+            return False
+        return self.get_fpp_internal_link_by_cells(cell1, cell2) is not None
+
+    def get_focal_point_plasticity_internal_initiator(self, cell1, cell2):
+        # CompuCell3D tests the regular link first here too
+        if not self.get_focal_point_plasticity_is_linked(cell1, cell2):
+            return None
+        link = self.get_fpp_internal_link_by_cells(cell1, cell2)
+        return None if link is None else link.getObj0()
 
     # FPP link API of CompuCell3D 4.x (links as objects), over the plugin's link inventories
     def _fpp(self):
@@ -730,6 +832,17 @@ _NOT_SUPPORTED = {
     "get_pixel_neighbors_based_on_neighbor_order": "pixel neighbour queries",
     "getPixelNeighborsBasedOnNeighborOrder": "pixel neighbour queries",
     "get_copy_of_cell_boundary_pixels": "boundary pixel copies",
+    "getCopyOfCellBoundaryPixels": "boundary pixel copies",
+    "getElasticityDataList": "the ElasticityTracker plugin", "getPlasticityDataList": "the PlasticityTracker plugin",
+    "hex2Cartesian": "hexagonal lattices", "cartesian2Hex": "hexagonal lattices",
+    "hex2CartesianPython": "hexagonal lattices", "hex_2_cartesian_python": "hexagonal lattices",
+    "copy_cell_attribute_field_values_to": "extra visualisation fields",
+    "copy_legacy_concentration_field": "chemical fields",
+    "get_screenshot_data": "screenshots", "set_screenshot_data": "screenshots",
+    "save_screenshot_data": "screenshots", "load_screenshot_data": "screenshots",
+    "initialize_tracking_fields": "attribute tracking fields", "update_tracking_fields": "attribute tracking fields",
+    "initialize_tracking_plots": "attribute tracking plots", "update_tracking_plots": "attribute tracking plots",
+    "update_tracking_histogram": "attribute histograms",
     "hex_2_cartesian": "hexagonal lattices", "cartesian_2_hex": "hexagonal lattices",
     "add_sbml_to_cell": "SBML models", "add_antimony_to_cell": "SBML models",
     "add_free_floating_sbml": "SBML models", "add_free_floating_antimony": "SBML models",
