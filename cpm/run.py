@@ -208,7 +208,11 @@ class Runner:
         for t in sim._before_sweep:          # per-sweep term state (FPP: the MCS links record)
             t.before_sweep(sim)
         t0 = time.perf_counter()
-        r = replay(sim, read_trace(path), energy_tol=getattr(sim, "trace_tolerances", None))
+        trace = read_trace(path)
+        r = replay(sim, trace, energy_tol=getattr(sim, "trace_tolerances", None))
         sim.sweep_seconds += time.perf_counter() - t0
         sim.stats.evaluated += r.checked
+        # the recorded copies followed (a mismatching row returns before its copy is applied)
+        applied = r.checked if r.ok else r.checked - 1
+        sim.stats.accepted += int((trace.data[:applied, 7] != 0).sum())
         return r

@@ -6,6 +6,8 @@ following CompuCell3D's accepted copies (CompuCell3D's own TestRun tolerances:
 implemented yet) are loaded with ``allow_not_implemented``; its recorded ΔE is added
 to ours for the probability check, and every other column must match.
 """
+import json
+import shutil
 import subprocess
 import sys
 
@@ -34,6 +36,28 @@ def test_cpm_run_passes_cellsort_testrun(tmp_path):
                         str(tmp_path), "--quiet"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert "TestRun passed: 1556 recorded attempts" in p.stdout
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["test_run"]["ok"] and s["test_run"]["checked"] == 1556
+    assert s["energy_evaluations"] == 1556 and s["accepted"] == 476    # the recorded copies followed
+
+
+def test_cpm_run_stops_at_the_first_disagreement(tmp_path):
+    src = scene("cellsort_test_run").parent
+    dst = tmp_path / "scene"
+    shutil.copytree(src, dst)
+    trace = dst / "potts_data_output.csv"
+    lines = trace.read_text().split("\n")
+    row = lines[101].split(",")                    # CSV line 102 = row 101: Contact recorded 0
+    assert row[:6] == ["28", "29", "0", "27", "28", "0"] and float(row[9]) == 0.0
+    row[9] = "1"
+    lines[101] = ",".join(row)
+    trace.write_text("\n".join(lines))
+    p = subprocess.run([sys.executable, "-m", "cpm.cli", "run", str(dst / "cellsort_2D.cc3d"), "--out",
+                        str(tmp_path / "out"), "--quiet"], capture_output=True, text=True)
+    assert p.returncode == 1
+    assert f"TestRun FAILED: {trace}: row 101 (CSV line 102; target (28,29,0) source (27,28,0)): " \
+           "Contact: recorded 1.000000, computed 0.000000 (|diff| 1)" in p.stderr
+    assert "Traceback" not in p.stderr
 
 
 @pytest.mark.parametrize("name", ["amoebae_2D_test_run", "bacterium_macrophage_periodic_test_run",
