@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 
 import numpy as np
 
@@ -66,5 +65,7 @@ def write_return_object(value, path) -> list:
         f.write("\n")
     if skipped:
         shown = ", ".join(skipped[:8]) + (f" ... ({len(skipped)} in all)" if len(skipped) > 8 else "")
-        print(f"note: return_object.json leaves out values with no JSON form: {shown}", file=sys.stderr)
+        from .compucellsetup import warn_once       # once per run, though the file is written twice
+        msg = f"return_object.json leaves out values with no JSON form: {shown}"
+        warn_once(msg, msg)
     return skipped
