@@ -73,3 +73,18 @@ def test_validate_project_whose_xml_is_built_in_python(tmp_path):
     p = cpm("validate", bad / "cellsort_python.cc3d")
     assert p.returncode == 1 and "Traceback" not in p.stderr
     assert "Dimensions" in p.stderr and f"{script}:" in p.stderr       # the script that built the XML
+
+
+def test_run_options_progress_snapshots_and_version_override(tmp_path):
+    p = cpm("run", MODEL, "--steps", "6", "--out", tmp_path, "--seed", "2", "--sampler", "exact",
+            "--cc3d-version", "3.6.1", "--snapshot-every", "3")
+    assert p.returncode == 0, p.stderr
+    assert "[##############################] 6/6 MCS" in p.stderr and "MCS/s" in p.stderr   # the final bar
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert (s["sampler"], s["rng"], s["cc3d_version"], s["seed"]) == ("exact", "knuth", "3.6.1", 2)
+    assert s["attempts"] == 6 * 100 * 100              # before 4.7: a sweep at MCS 0 as well
+    assert s["compile_seconds"] >= 0 and s["seconds"] > 0 and s["attempts_per_second"] > 0
+    assert sorted(f.name for f in (tmp_path / "snapshots").iterdir()) == ["field_0000003.png",
+                                                                         "field_0000006.png"]
+    q = cpm("run", MODEL, "--steps", "6", "--out", tmp_path / "q", "--quiet")
+    assert q.returncode == 0 and q.stdout == "" and "MCS/s" not in q.stderr
