@@ -22,4 +22,6 @@ def conformance_dir():
 def scene(name):
     d = CONFORMANCE / name
     cc3d = sorted(d.glob("*.cc3d"))
+    if not cc3d:                       # a clone without the shared conformance data: skip, not IndexError
+        pytest.skip(f"conformance scene not found at {d}")
     return cc3d[0]
