@@ -9,8 +9,8 @@
         sweep, unless mcs == 0 under 4.7+ semantics (no copies at MCS 0)
         due steppables' step(mcs), in registration order (steppable.mcs set first)
         steering: XML changes made through get_xml_element are applied
-    finish() of every steppable, same order as start (skipped after stop_simulation():
-        on_stop() instead)
+    finish() of every steppable, same order as start (on_stop() instead when the loop broke
+        on a stop; one asked for during the last MCS is never seen, so finish() runs)
 
 MCS in which nothing Python-side happens (no steppable step due — a step that is the base
 class's no-op does not count —, no snapshot, trace or replay) run as one kernel call
@@ -141,8 +141,10 @@ class Runner:
                     self._call(s, "add_steering_panel", -1)
             t_loop = time.perf_counter()
             mcs = 0
+            broke = False
             while mcs < self.steps:
-                if self.stop_requested:
+                if self.stop_requested:       # tested only before an MCS, as CompuCell3D's main_loop:
+                    broke = True              # a stop asked for in the last MCS still ends in finish()
                     break
                 sim.mcs = mcs
                 quiet = self._quiet(mcs, acting, replay_pending)
@@ -181,7 +183,7 @@ class Runner:
                 if self.progress:
                     self.progress(mcs, self.steps, time.perf_counter() - t_loop)
             res.seconds = time.perf_counter() - t_loop
-            res.stopped = self.stop_requested
+            res.stopped = broke
             if res.stopped:
                 for s in ordered:
                     if hasattr(s, "on_stop"):

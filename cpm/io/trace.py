@@ -130,6 +130,8 @@ def replay(sim, trace: Trace, energy_tol: dict[str, float] | None = None,
     conn_col = 9 + len(trace.energy_columns) if trace.has_connectivity else None
     for name in ours:
         res.max_abs_err[name] = 0.0
+    for t in sim._before_sweep:          # as before a sweep: parameters set since the last one
+        t.before_sweep(sim)
     for r, row in enumerate(trace.data):
         res.rows += 1
         tx, ty, tz, sx, sy, sz = (int(v) for v in row[:6])

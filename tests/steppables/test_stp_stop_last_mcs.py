@@ -1,10 +1,7 @@
 """stop_simulation() in the last MCS: CompuCell3D's main_loop tests the stop flag only at the
 top of the next iteration (``while cur_step < sim.getNumSteps(): if user_stop_simulation_flag:
 run_finish_flag = False; break``), so a stop requested during MCS Steps-1 is never seen and
-finish() runs, not on_stop().  cpm's Runner (cpm/run.py) calls on_stop() whenever a stop was
-requested: pinned here as a strict xfail until the run loop follows CompuCell3D."""
-import pytest
-
+finish() runs, not on_stop(); cpm's Runner does the same."""
 from steppables import run_steppables
 from tests.steppables.stp_helpers import Recorder, small_sim
 
@@ -26,7 +23,5 @@ def test_stop_before_the_last_mcs_calls_on_stop():
     assert _run(stop_at=3)[-1] == ("on_stop", "S")
 
 
-@pytest.mark.xfail(strict=True, reason="cpm/run.py Runner: a stop requested in the last MCS calls on_stop(); "
-                                       "CompuCell3D calls finish() (the flag is checked only before an MCS)")
 def test_stop_in_the_last_mcs_still_calls_finish_as_compucell3d():
     assert _run(stop_at=4)[-1] == ("finish", "S")
