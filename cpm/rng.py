@@ -64,7 +64,7 @@ __all__ = [
     "mt_new", "mt_seed", "mt_next_u32", "mt_ratio", "mt_integer",
     "knuth_new", "knuth_seed", "knuth_next_raw", "knuth_next_ratio", "knuth_ratio",
     "knuth_integer",
-    "fast_new", "fast_seed", "fast_u64", "fast_ratio", "fast_integer", "fast_geometric",
+    "fast_new", "fast_seed", "fast_u64", "fast_ratio", "fast_integer", "fast_geometric", "fast_geometric_lq",
     "splitmix64", "derive_seed", "rng_state_copy", "new_state", "GENERATORS",
 ]
 
@@ -408,6 +408,13 @@ def fast_geometric(state, p):
     as ``log1p(-ratio)``.  ``p >= 1`` returns 0 without drawing; ``p <= 0`` (or NaN) and
     results beyond int64 return ``INT64_MAX`` ("never") without/with one draw.
     """
+    return fast_geometric_lq(state, p, math.log1p(-p) if p < 1.0 else 0.0)
+
+
+@hot
+def fast_geometric_lq(state, p, lq):
+    """``fast_geometric`` with ``lq = log1p(-p)`` supplied by a caller that draws many times
+    with one ``p`` (the boundary sampler: p changes only when a copy is accepted)."""
     if p >= 1.0:
         return np.int64(0)
     if not (p > 0.0):
@@ -416,7 +423,7 @@ def fast_geometric(state, p):
     num = math.log1p(-u)  # log(U), U in (0, 1]; finite since u <= 1 - 2**-53
     if num == 0.0:
         return np.int64(0)
-    k = math.floor(num / math.log1p(-p))
+    k = math.floor(num / lq)
     if not (k < _INT64_MAX_F):
         return _INT64_MAX
     return np.int64(k)

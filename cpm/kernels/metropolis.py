@@ -11,7 +11,7 @@ generates for one set of declared terms, which defines:
   ``HAS_CONSTRAINT`` says whether any is declared;
 - ``set_pixel(idx, new, S, TP)`` → the single write path: field, trackers that are
   compiled in, boundary set, term hooks, cell death;
-- ``rng_integer(state, a, b)``, ``rng_ratio(state)`` (and ``rng_geometric``) → the
+- ``rng_integer(state, a, b)``, ``rng_ratio(state)`` (and ``rng_geometric_lq(state, p, log1p(-p))``) → the
   random stream chosen at generation time (CompuCell3D's MT19937 or Knuth for the
   exact sampler, xoshiro for the boundary sampler);
 - the layout constants of ``S`` (engine state tuple) below.
@@ -35,7 +35,7 @@ Acceptance tuple A: (acc float64[5] = T_global, offset, k_boltzmann, acceptance 
 temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
-# delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric,
+# delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric_lq, log1p,
 # neighbor_index, interior, exp, inf, TYPE, FLUCT
 
 
@@ -223,11 +223,18 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     ny = S[1][1]
     nxy = nx * ny
     remaining = n_attempts
+    last_nb = -1
+    p = 0.0
+    lq = 0.0
     while True:
         nb = bsize[0]
         if nb == 0:
             break
-        g = rng_geometric(rng, nb / n_pairs)
+        if nb != last_nb:          # |E| changes only on accepted copies: log1p(-p) once per change
+            last_nb = nb
+            p = nb / n_pairs
+            lq = log1p(-p) if p < 1.0 else 0.0
+        g = rng_geometric_lq(rng, p, lq)
         if g >= remaining:
             break
         remaining -= g + 1
