@@ -93,9 +93,9 @@ OP_LT, OP_GT, OP_LE, OP_GE, OP_EQ, OP_NE = 14, 15, 16, 17, 18, 19
 # ============================================================================ link lists
 @hot
 def _next(li, l, c):
-    if li[l, L_A] == c:
-        return li[l, L_NXA]
-    return li[l, L_NXB]
+    """Next link of cell c (an end of link l) after l.  Branch-free: which end c is varies from
+    link to link, so a branch here is mispredicted about half the time (L_NXB = L_NXA + 1)."""
+    return li[l, L_NXA + np.int64(li[l, L_A] != c)]
 
 
 @hot
@@ -108,9 +108,8 @@ def _set_next(li, l, c, v):
 
 @hot
 def _other(li, l, c):
-    if li[l, L_A] == c:
-        return li[l, L_B]
-    return li[l, L_A]
+    """The other end of link l (c is one of its ends; -1 for an anchor).  Branch-free, as _next."""
+    return li[l, L_A] + li[l, L_B] - c
 
 
 @hot
@@ -277,6 +276,8 @@ def dist_inv(x0, y0, z0, x1, y1, z1, dims, per):
     sz = (z0 - (dims[2] // 2)) * per[2]
     dx = _wrap1(x1 - sx, nx) - (x0 - sx)
     dy = _wrap1(y1 - sy, ny) - (y0 - sy)
+    if dims[2] == 1:             # 2D: z0 = z1 = 0, so dz = 0 exactly; skipping it changes no bit
+        return math.sqrt(dx * dx + dy * dy)
     dz = _wrap1(z1 - sz, nz) - (z0 - sz)
     return math.sqrt(dx * dx + dy * dy + dz * dz)
 
@@ -605,27 +606,31 @@ def delta(idx, x, y, z, new, old, S, P):
     na = ob
     Vo = np.int64(0)
     Vn = np.int64(0)
+    flat = dims[2] == 1          # 2D: every z sum and coordinate is 0, so every z COM is exactly 0
+    zero = np.float32(0.0)
     if old != 0:
         Vo = ci[old, VOLUME]
         vf = np.float64(np.float32(Vo))
-        ob = (np.float32(cf[old, XCM] / vf), np.float32(cf[old, YCM] / vf), np.float32(cf[old, ZCM] / vf),
-              np.int64(old))
+        ob = (np.float32(cf[old, XCM] / vf), np.float32(cf[old, YCM] / vf),
+              zero if flat else np.float32(cf[old, ZCM] / vf), np.int64(old))
         if Vo > 1:
             vm = np.float64(np.float32(Vo) - np.float32(1.0))
             oa = (np.float32(_precalc(cf[old, XCM], Vo, np.float64(x), -1, dims[0]) / vm),
                   np.float32(_precalc(cf[old, YCM], Vo, np.float64(y), -1, dims[1]) / vm),
-                  np.float32(_precalc(cf[old, ZCM], Vo, np.float64(z), -1, dims[2]) / vm), np.int64(old))
+                  zero if flat else np.float32(_precalc(cf[old, ZCM], Vo, np.float64(z), -1, dims[2]) / vm),
+                  np.int64(old))
         else:
             oa = ob
     if new != 0:
         Vn = ci[new, VOLUME]
         vf = np.float64(np.float32(Vn))
-        nb = (np.float32(cf[new, XCM] / vf), np.float32(cf[new, YCM] / vf), np.float32(cf[new, ZCM] / vf),
-              np.int64(new))
+        nb = (np.float32(cf[new, XCM] / vf), np.float32(cf[new, YCM] / vf),
+              zero if flat else np.float32(cf[new, ZCM] / vf), np.int64(new))
         vp = np.float64(np.float32(Vn) + np.float32(1.0))
         na = (np.float32(_precalc(cf[new, XCM], Vn, np.float64(x), 1, dims[0]) / vp),
               np.float32(_precalc(cf[new, YCM], Vn, np.float64(y), 1, dims[1]) / vp),
-              np.float32(_precalc(cf[new, ZCM], Vn, np.float64(z), 1, dims[2]) / vp), np.int64(new))
+              zero if flat else np.float32(_precalc(cf[new, ZCM], Vn, np.float64(z), 1, dims[2]) / vp),
+              np.int64(new))
     e = 0.0
     if has_o:
         e += _links_delta(P, S, old, np.int64(-2), Vo, ob[0], ob[1], ob[2], oa[0], oa[1], oa[2], nb, na)
