@@ -25,7 +25,7 @@ import numpy as np
 from cpm.kernels.jit import hot
 
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import neighbor_index
+from cpm.neighbors import flat_table, interior, neighbor_index
 from cpm.neighbors import offsets as neighbor_offsets
 
 NAME = "Connectivity"
@@ -51,38 +51,46 @@ def ring_offsets(dims) -> np.ndarray:
 
 
 @hot
-def ring_cells(x, y, z, S, ring, out):
-    """σ of the 8 ring positions (the cell at (0,0,0) for an out-of-lattice position)."""
+def violates(idx, x, y, z, new, old, S, P):
+    """True when CompuCell3D's Connectivity plugin would charge its penalty (old != Medium).
+    Away from the lattice edges (``interior``) neighbours are idx + a flat offset, else
+    ``neighbor_index`` (-1 outside a NoFlux lattice: skipped in rule 1, the origin's cell in
+    the ring)."""
     field = S[0]
     dims = S[1]
     per = S[2]
-    for i in range(8):
-        q = neighbor_index(x, y, z, ring[i, 0], ring[i, 1], ring[i, 2], dims[0], dims[1], dims[2],
-                           per[0], per[1], per[2])
-        out[i] = field[q] if q >= 0 else field[0]
-
-
-@hot
-def violates(x, y, z, new, old, S, ring, first):
-    """True when CompuCell3D's Connectivity plugin would charge its penalty (old != Medium)."""
-    field = S[0]
-    dims = S[1]
-    per = S[2]
+    ring = P[1]
+    first = P[2]
+    ring_flat = P[3]
+    first_flat = P[4]
+    inner = interior(x, y, z, P[5], dims)
     touch = False
     for k in range(first.shape[0]):
-        q = neighbor_index(x, y, z, first[k, 0], first[k, 1], first[k, 2], dims[0], dims[1], dims[2],
-                           per[0], per[1], per[2])
+        if inner:
+            q = idx + first_flat[k]
+        else:
+            q = neighbor_index(x, y, z, first[k, 0], first[k, 1], first[k, 2], dims[0], dims[1], dims[2],
+                               per[0], per[1], per[2])
         if q >= 0 and field[q] == new:
             touch = True
             break
     if not touch:
         return True
+    s0 = 0
     prev = 0
     count = 0
     for i in range(9):
-        r = ring[i % 8]
-        q = neighbor_index(x, y, z, r[0], r[1], r[2], dims[0], dims[1], dims[2], per[0], per[1], per[2])
-        s = field[q] if q >= 0 else field[0]
+        if i == 8:
+            s = s0
+        else:
+            if inner:
+                q = idx + ring_flat[i]
+            else:
+                q = neighbor_index(x, y, z, ring[i, 0], ring[i, 1], ring[i, 2], dims[0], dims[1], dims[2],
+                                   per[0], per[1], per[2])
+            s = field[q] if q >= 0 else field[0]
+            if i == 0:
+                s0 = s
         if i > 0 and (prev == old or s == old) and prev != s:
             count += 1
         prev = s
@@ -93,7 +101,7 @@ def violates(x, y, z, new, old, S, ring, first):
 def delta(idx, x, y, z, new, old, S, P):
     if old == 0:
         return 0.0
-    if violates(x, y, z, new, old, S, P[1], P[2]):
+    if violates(idx, x, y, z, new, old, S, P):
         return P[0][0]
     return 0.0
 
@@ -125,5 +133,8 @@ class ConnectivityTerm:
         self.pen[0] = float(value)
 
     def kernel(self, sim) -> TermKernel:
-        self.P = (self.pen, self.ring, self.first)
+        dims = sim.lattice.dims
+        ring_flat, margin = flat_table(self.ring, dims)
+        first_flat, _ = flat_table(self.first, dims)     # first ⊂ ring: the ring's margin covers both
+        self.P = (self.pen, self.ring, self.first, ring_flat, first_flat, margin)
         return TermKernel(self.column, __name__, "delta", self.P, total=None, owner=self)
