@@ -50,7 +50,7 @@ from numba import njit
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
 from cpm.kernels.jit import OPTIONS, hot
-from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
+from cpm.neighbors import flat_table, interior, neighbor_index, offsets as neighbor_offsets
 from cpm.rng import fast_integer, fast_new
 
 # The big helpers take the state and parameter tuples; a real call passes every array in
@@ -64,6 +64,7 @@ NAME = "FocalPointPlasticity"
 # ---- P layout
 P_CFG, P_ST, P_LI, P_LF, P_FREE, P_HEAD, P_CNT, P_TABF, P_TABI, P_TYP = range(10)
 P_OFF, P_CAND, P_RNG, P_CODE, P_CONST, P_STACK = range(10, 16)
+P_FLAT, P_MARGIN = 16, 17          # flat offsets and margin of P_OFF (cpm.neighbors.flat_table)
 # cfg int64
 C_LOCAL, C_SHUFFLE, C_LAW = 0, 1, 2
 NCFG = 3
@@ -446,6 +447,9 @@ def _try_junction(P, S, x, y, z, new, kind):
     typ = P[9]
     off = P[10]
     cand = P[11]
+    flat = P[P_FLAT]
+    inner = interior(x, y, z, P[P_MARGIN], dims)
+    idx = x + dims[0] * (y + dims[1] * z)
     tn = ci[new, TYPE]
     if typ[kind, tn, Y_LISTED] == 0:
         return -1
@@ -459,10 +463,13 @@ def _try_junction(P, S, x, y, z, new, kind):
     last = -1
     last_ok = False
     for k in range(off.shape[0]):
-        q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                           per[0], per[1], per[2])
-        if q < 0:
-            continue
+        if inner:
+            q = idx + flat[k]
+        else:
+            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
+                               per[0], per[1], per[2])
+            if q < 0:
+                continue
         c = field[q]
         if c == 0 or c == new:
             continue
@@ -763,6 +770,7 @@ class FocalPointPlasticityTerm:
         potts = sim.model.potts
         dims = sim.lattice.dims
         self.offsets = neighbor_offsets(params.neighbor_order, dims, sim.lattice.periodic_arr).astype(np.int64)
+        self.flat, self.margin = flat_table(self.offsets, dims)
         test_mode = bool(potts.test_run or potts.test_output_generate)
         self.cfg = np.zeros(NCFG, dtype=np.int64)
         self.cfg[C_LOCAL] = 1 if params.local else 0
@@ -789,7 +797,7 @@ class FocalPointPlasticityTerm:
     def _pack(self):
         self.P = (self.cfg, self.st, self.li, self.lf, self.free, self.head, self.cnt, self.tabf, self.tabi,
                   self.typ, self.offsets, np.zeros(len(self.offsets), dtype=np.int64), self.rng, self.code,
-                  self.consts, self.stack)
+                  self.consts, self.stack, self.flat, self.margin)
         return self.P
 
     def _needed(self, sim, extra: int = 0) -> int:
