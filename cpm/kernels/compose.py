@@ -350,6 +350,7 @@ def check_params_layout(terms) -> None:
 def _fingerprint(terms: list[TermKernel]) -> str:
     h = hashlib.sha256()
     h.update(os.environ.get("CPM_INLINE", "").encode())
+    h.update(os.environ.get("CPM_INLINE_TERMS", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
             "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose", "cpm.kernels.rawarray"}
     deps |= {t.module for t in terms}

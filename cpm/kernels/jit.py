@@ -4,8 +4,10 @@
 random draws, tracker updates).  CPM_INLINE=1 inlines them at numba-IR level: measured
 +10-30 % MCS/s on the peer scene but many-fold compile times for large terms (FPP), so
 off by default.
-``term``: a term's delta and hooks: ordinary jitted functions (IR-inlining them into
-every call site multiplied compile times: FPP took minutes).
+``term``: the delta of a *small* term (Volume, Contact, Surface), IR-inlined into the
+generated ``delta_energy``: no call, no argument copying (protocell run 4-5 % less CPU,
+same cold compile time; CPM_INLINE_TERMS=0 turns it off).  Large terms (FocalPointPlasticity,
+LengthConstraint, Connectivity) use ``hot``: IR-inlining FPP multiplied compile times (minutes).
 ``kernel``: entry points called from Python.
 
 ``unmanaged(a)``: a view of array ``a`` that numba never reference-counts
@@ -26,9 +28,8 @@ OPTIONS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
 import os as _os
 hot = njit(inline="always", **OPTIONS) if _os.environ.get("CPM_INLINE") == "1" else njit(**OPTIONS)
-# term-level functions (a term's delta, hooks): ordinary calls; IR-inlining them into every
-# call site of the generated kernel multiplied compile times (FPP: minutes)
-term = njit(**OPTIONS)
+# small terms' deltas: IR-inlined into the generated delta_energy (see the module doc)
+term = njit(**OPTIONS) if _os.environ.get("CPM_INLINE_TERMS") == "0" else njit(inline="always", **OPTIONS)
 kernel = njit(**OPTIONS)
 
 
