@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.kernels.jit import hot
+from cpm.kernels.jit import hot, term
 
 from cpm.kernels.compose import TermKernel
 from cpm.neighbors import flat_table, interior, neighbor_index
@@ -97,7 +97,7 @@ def violates(idx, x, y, z, new, old, S, P):
     return count != 2
 
 
-@hot
+@term
 def delta(idx, x, y, z, new, old, S, P):
     if old == 0:
         return 0.0

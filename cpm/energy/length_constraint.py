@@ -49,7 +49,7 @@ import math
 
 import numpy as np
 
-from cpm.kernels.jit import hot
+from cpm.kernels.jit import hot, term
 
 from cpm.cells import (LEN_LAMBDA, LEN_MINOR, LEN_TARGET, SX, SXX, SXY, SXZ, SYZ, TYPE, VOLUME)
 from cpm.kernels.compose import TermKernel
@@ -187,7 +187,7 @@ def _side_2d(c, dv, pa, pb, ci, cf, T, a, b, cross, f32):
     return e1 - e0
 
 
-@hot
+@term
 def delta_2d(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cf = S[4]
@@ -306,7 +306,7 @@ def _side_2d_cc3d(c, gain, pa, pb, ci, cf, T, It, a, b, cross):
     return e1 - e0
 
 
-@hot
+@term
 def delta_2d_cc3d(idx, x, y, z, new, old, S, P):
     ci = S[3]
     cf = S[4]

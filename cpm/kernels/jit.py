@@ -4,10 +4,11 @@
 random draws, tracker updates).  CPM_INLINE=1 inlines them at numba-IR level: measured
 +10-30 % MCS/s on the peer scene but many-fold compile times for large terms (FPP), so
 off by default.
-``term``: the delta of a *small* term (Volume, Contact, Surface), IR-inlined into the
-generated ``delta_energy``: no call, no argument copying (protocell run 4-5 % less CPU,
-same cold compile time; CPM_INLINE_TERMS=0 turns it off).  Large terms (FocalPointPlasticity,
-LengthConstraint, Connectivity) use ``hot``: IR-inlining FPP multiplied compile times (minutes).
+``term``: the delta of a term of modest size (Volume, Contact, Surface, LengthConstraint,
+Connectivity), IR-inlined into the generated ``delta_energy``: no call, no argument copying
+(protocell T = 10 run 0.94 vs 1.01-1.08 CPU s, same cold compile time; CPM_INLINE_TERMS=0
+turns it off).  FocalPointPlasticity's delta stays an ordinary call (``hot``): IR-inlining it
+multiplied compile times (minutes).
 ``kernel``: entry points called from Python.
 
 ``unmanaged(a)``: a view of array ``a`` that numba never reference-counts
