@@ -33,7 +33,7 @@ import math
 import numpy as np
 from numba import njit
 
-from cpm.kernels.jit import hot
+from cpm.kernels.jit import OPTIONS, hot
 
 __all__ = [
     "offsets", "shell_distances", "shell_sizes", "order_for_distance",
@@ -445,3 +445,14 @@ def interior(x, y, z, margin, dims):
     """True when every neighbour of (x, y, z) in a table with this margin is x + offset, unwrapped."""
     return (margin[0] <= x < dims[0] - margin[0] and margin[1] <= y < dims[1] - margin[1]
             and margin[2] <= z < dims[2] - margin[2])
+
+
+@njit(inline="always", **OPTIONS)
+def neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per):
+    """Flat index of the k-th neighbour (table ``off``, flat offsets ``flat``) of site idx =
+    (x, y, z): idx + flat[k] where ``inner`` (``interior`` for this table's margin), else
+    ``neighbor_index`` (-1 outside a NoFlux lattice)."""
+    if inner:
+        return idx + flat[k]
+    return neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
+                          per[0], per[1], per[2])

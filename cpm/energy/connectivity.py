@@ -25,7 +25,7 @@ import numpy as np
 from cpm.kernels.jit import hot, term
 
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import flat_table, interior, neighbor_index
+from cpm.neighbors import flat_table, interior, neighbor_at
 from cpm.neighbors import offsets as neighbor_offsets
 
 NAME = "Connectivity"
@@ -66,11 +66,7 @@ def violates(idx, x, y, z, new, old, S, P):
     inner = interior(x, y, z, P[5], dims)
     touch = False
     for k in range(first.shape[0]):
-        if inner:
-            q = idx + first_flat[k]
-        else:
-            q = neighbor_index(x, y, z, first[k, 0], first[k, 1], first[k, 2], dims[0], dims[1], dims[2],
-                               per[0], per[1], per[2])
+        q = neighbor_at(idx, x, y, z, k, first, first_flat, inner, dims, per)
         if q >= 0 and field[q] == new:
             touch = True
             break
@@ -83,11 +79,7 @@ def violates(idx, x, y, z, new, old, S, P):
         if i == 8:
             s = s0
         else:
-            if inner:
-                q = idx + ring_flat[i]
-            else:
-                q = neighbor_index(x, y, z, ring[i, 0], ring[i, 1], ring[i, 2], dims[0], dims[1], dims[2],
-                                   per[0], per[1], per[2])
+            q = neighbor_at(idx, x, y, z, i, ring, ring_flat, inner, dims, per)
             s = field[q] if q >= 0 else field[0]
             if i == 0:
                 s0 = s

@@ -14,7 +14,7 @@ from cpm.kernels.jit import hot, term
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.base import neighbor_pairs
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import flat_table, interior, neighbor_index, offsets as neighbor_offsets
+from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
 
 NAME = "Contact"
 
@@ -36,13 +36,9 @@ def delta(idx, x, y, z, new, old, S, P):
     co = ci[old, CLUSTER]
     e = 0.0
     for k in range(off.shape[0]):
-        if inner:
-            q = idx + flat[k]
-        else:
-            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                               per[0], per[1], per[2])
-            if q < 0:
-                continue
+        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
+        if q < 0:
+            continue
         s = field[q]
         ts = ci[s, TYPE]
         cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0

@@ -50,7 +50,7 @@ from numba import njit
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
 from cpm.kernels.jit import OPTIONS, hot
-from cpm.neighbors import flat_table, interior, neighbor_index, offsets as neighbor_offsets
+from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
 from cpm.rng import fast_integer, fast_new
 
 # The big helpers take the state and parameter tuples; a real call passes every array in
@@ -463,13 +463,9 @@ def _try_junction(P, S, x, y, z, new, kind):
     last = -1
     last_ok = False
     for k in range(off.shape[0]):
-        if inner:
-            q = idx + flat[k]
-        else:
-            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                               per[0], per[1], per[2])
-            if q < 0:
-                continue
+        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
+        if q < 0:
+            continue
         c = field[q]
         if c == 0 or c == new:
             continue
