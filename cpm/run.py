@@ -207,10 +207,8 @@ class Runner:
             path = os.path.join(base, "potts_data_output.csv")
         if not os.path.exists(path):
             raise TraceMismatch(f"<TestRun/>: no recorded trace at {path}")
-        for t in sim._before_sweep:          # per-sweep term state (FPP: the MCS links record)
-            t.before_sweep(sim)
         t0 = time.perf_counter()
-        trace = read_trace(path)
+        trace = read_trace(path)          # replay() runs the before-sweep hooks itself
         r = replay(sim, trace, energy_tol=getattr(sim, "trace_tolerances", None))
         sim.sweep_seconds += time.perf_counter() - t0
         sim.stats.evaluated += r.checked

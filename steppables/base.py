@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import compucellsetup as _setup
-from .cells import CellG, NotSupportedYet, cell_id_of
+from .cells import CellG, NotSupportedYet, cell_id_of, not_supported_property
 from .field import Dim3D, Point3D
 from .iterators import (AnchorFocalPointPlasticityDataList, CellBoundaryPixelList, CellList, CellListByType,
                         CellNeighborListFlex, CellPixelList, ClusterCellList, ClusterList, Clusters,
@@ -456,23 +456,10 @@ class SteppableBasePy(SteppablePy):
         pass
 
     # ------------------------------------------------------------------ fields cpm does not have
-    @property
-    def field(self):
-        raise NotSupportedYet("self.field: chemical and extra fields are not supported yet by cpm's CompuCell3D layer")
-
-    @property
-    def raw_field(self):
-        raise NotSupportedYet("self.raw_field: chemical and extra fields are not supported yet by cpm's "
-                              "CompuCell3D layer")
-
-    @property
-    def sbml(self):
-        raise NotSupportedYet("self.sbml: SBML models are not supported yet by cpm's CompuCell3D layer")
-
-    @property
-    def specs(self):
-        raise NotSupportedYet("self.specs: core specifications built in Python are not supported yet by cpm's "
-                              "CompuCell3D layer")
+    field = not_supported_property("field", "chemical and extra fields are")
+    raw_field = not_supported_property("raw_field", "chemical and extra fields are")
+    sbml = not_supported_property("sbml", "SBML models are")
+    specs = not_supported_property("specs", "core specifications built in Python are")
 
     # ------------------------------------------------------------------ trackers and plugins
     def get_cell_neighbor_data_list(self, cell):

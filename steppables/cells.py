@@ -41,6 +41,21 @@ class NotSupportedYet(NotImplementedError, AttributeError):
     """A CompuCell3D API this engine does not provide yet (an AttributeError too, so ``hasattr`` is False)."""
 
 
+def not_supported_class(name: str, feature: str) -> type:
+    """A stand-in for CompuCell3D class ``name`` whose construction raises NotSupportedYet
+    naming ``feature`` (so star-imports and isinstance checks of user code still resolve)."""
+    def __init__(self, *args, **kwargs):
+        raise NotSupportedYet(f"{name}: {feature} is not supported yet by cpm's CompuCell3D layer")
+    return type(name, (), {"__init__": __init__, "__doc__": f"Not supported yet: {feature}."})
+
+
+def not_supported_property(attr: str, feature: str) -> property:
+    """A steppable attribute whose reading raises NotSupportedYet naming ``feature``."""
+    def get(self):
+        raise NotSupportedYet(f"self.{attr}: {feature} not supported yet by cpm's CompuCell3D layer")
+    return property(get, doc=f"Not supported yet: {feature}.")
+
+
 def _read_only(name):
     def setter(self, value):
         raise AttributeError(f"cell.{name} is read-only in CompuCell3D (the engine computes it); "

@@ -20,6 +20,8 @@ import numpy as np
 
 from cpm.cells import ALIVE, CLUSTER, TYPE
 
+from .cells import not_supported_class
+
 
 class CellList:
     def __init__(self, inventory):
@@ -300,20 +302,13 @@ ClusterCellListIterator = CompartmentListIterator = CellNeighborIteratorFlex = i
 CellPixelIterator = CellBoundaryPixelIterator = iter
 
 
-def _tracker_list(name, plugin):
-    class _NotYet:
-        def __init__(self, *args, **kwargs):
-            raise NotImplementedError(f"{name}: the {plugin} plugin is not supported yet by cpm's CompuCell3D layer")
-    _NotYet.__name__ = _NotYet.__qualname__ = name
-    return _NotYet
-
-
-ElasticityDataList = _tracker_list("ElasticityDataList", "ElasticityTracker")
-ElasticityDataIterator = _tracker_list("ElasticityDataIterator", "ElasticityTracker")
-PlasticityDataList = _tracker_list("PlasticityDataList", "PlasticityTracker")
-PlasticityDataIterator = _tracker_list("PlasticityDataIterator", "PlasticityTracker")
-EnergyDataList = _tracker_list("EnergyDataList", "EnergyFunctionCalculator (energy records)")
-EnergyDataListIterator = _tracker_list("EnergyDataListIterator", "EnergyFunctionCalculator (energy records)")
+ElasticityDataList = not_supported_class("ElasticityDataList", "the ElasticityTracker plugin")
+ElasticityDataIterator = not_supported_class("ElasticityDataIterator", "the ElasticityTracker plugin")
+PlasticityDataList = not_supported_class("PlasticityDataList", "the PlasticityTracker plugin")
+PlasticityDataIterator = not_supported_class("PlasticityDataIterator", "the PlasticityTracker plugin")
+_ENERGY_RECORDS = "the EnergyFunctionCalculator (energy records) plugin"
+EnergyDataList = not_supported_class("EnergyDataList", _ENERGY_RECORDS)
+EnergyDataListIterator = not_supported_class("EnergyDataListIterator", _ENERGY_RECORDS)
 
 
 __all__ = ["CellList", "CellListByType", "ClusterList", "Clusters", "ClusterCellList", "CompartmentList",

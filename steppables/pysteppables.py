@@ -25,6 +25,7 @@ from . import compucell as CompuCell
 from . import compucellsetup as CompuCellSetup
 from .base import (CellTypeFetcher, MitosisSteppableBase, MitosisSteppableClustersBase, PlotWindowDummy,
                    RunBeforeMCSSteppableBasePy, SecretionBasePy, SteppableBasePy, SteppablePy)
+from .cells import not_supported_class
 from .compucellsetup import extract_type_names_and_ids
 from .iterators import *  # noqa: F401,F403
 from .xmlsteer import XMLElemAdapter
@@ -74,19 +75,11 @@ class SimType(Enum):
     SERVICE = "Service"
 
 
-def _not_yet(name, feature):
-    class _NotYet:
-        def __init__(self, *args, **kwargs):
-            raise NotImplementedError(f"{name}: {feature} is not supported yet by cpm's CompuCell3D layer")
-    _NotYet.__name__ = _NotYet.__qualname__ = name
-    return _NotYet
-
-
-ServiceSteppableBasePy = _not_yet("ServiceSteppableBasePy", "service-mode steppables")
-CC3DServiceSteppableBasePy = _not_yet("CC3DServiceSteppableBasePy", "service-mode steppables")
-ExtraFieldAdapter = _not_yet("ExtraFieldAdapter", "extra visualisation fields")
-FieldFetcher = _not_yet("FieldFetcher", "chemical and extra fields (self.field)")
-GlobalSBMLFetcher = _not_yet("GlobalSBMLFetcher", "SBML models")
-SBMLSolverHelper = _not_yet("SBMLSolverHelper", "SBML models")
-MaBoSSHelper = _not_yet("MaBoSSHelper", "MaBoSS models")
-SteeringParam = _not_yet("SteeringParam", "the steering panel (add_steering_param works headless)")
+ServiceSteppableBasePy = not_supported_class("ServiceSteppableBasePy", "service-mode steppables")
+CC3DServiceSteppableBasePy = not_supported_class("CC3DServiceSteppableBasePy", "service-mode steppables")
+ExtraFieldAdapter = not_supported_class("ExtraFieldAdapter", "extra visualisation fields")
+FieldFetcher = not_supported_class("FieldFetcher", "chemical and extra fields (self.field)")
+GlobalSBMLFetcher = not_supported_class("GlobalSBMLFetcher", "SBML models")
+SBMLSolverHelper = not_supported_class("SBMLSolverHelper", "SBML models")
+MaBoSSHelper = not_supported_class("MaBoSSHelper", "MaBoSS models")
+SteeringParam = not_supported_class("SteeringParam", "the steering panel (add_steering_param works headless)")
