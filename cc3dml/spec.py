@@ -109,6 +109,27 @@ class ContactParams:
 
 
 @dataclass
+class ContactInternalParams:
+    """ContactInternal: J between two cells of one cluster (compartments of one cell)."""
+    energies: dict[tuple[int, int], float] = field(default_factory=dict)  # symmetric
+    neighbor_order: int = 1
+    depth: Optional[float] = None
+    weight_by_distance: bool = False
+
+
+@dataclass
+class ContactCompartmentParams:
+    """ContactCompartment: ``energies`` between cells of different clusters (or with Medium),
+    ``internal_energies`` between cells of one cluster.  CompuCell3D reads no
+    WeightEnergyByDistance for this plugin."""
+    energies: dict[tuple[int, int], float] = field(default_factory=dict)
+    internal_energies: dict[tuple[int, int], float] = field(default_factory=dict)
+    neighbor_order: int = 1
+    depth: Optional[float] = None
+    missing_pairs: list[tuple[int, int]] = field(default_factory=list)
+
+
+@dataclass
 class SurfaceTrackerParams:
     neighbor_order: int = 1
 

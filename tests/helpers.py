@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cc3dml.spec import (CellTypeSpec, ContactParams, ModelSpec, PluginSpec, PottsSpec, SurfaceParams,
+from cc3dml.spec import (CellTypeSpec, ContactCompartmentParams, ContactInternalParams, ContactParams, ModelSpec, PluginSpec, PottsSpec, SurfaceParams,
                          VolumeParams)
 
 
@@ -34,6 +34,29 @@ def contact(n_types=3, neighbor_order=1, weight=False, seed=0):
             e[(a, b)] = v
             e[(b, a)] = v
     return PluginSpec("Contact", ContactParams(energies=e, neighbor_order=neighbor_order, weight_by_distance=weight))
+
+
+def _random_table(n_types, seed, low=1, high=30):
+    rs = np.random.RandomState(seed)
+    e = {}
+    for a in range(n_types):
+        for b in range(a, n_types):
+            v = float(rs.randint(low, high))
+            e[(a, b)] = v
+            e[(b, a)] = v
+    return e
+
+
+def contact_internal(n_types=3, neighbor_order=1, weight=False, seed=1):
+    return PluginSpec("ContactInternal", ContactInternalParams(energies=_random_table(n_types, seed, -10, 30),
+                                                               neighbor_order=neighbor_order,
+                                                               weight_by_distance=weight))
+
+
+def contact_compartment(n_types=3, neighbor_order=1, seed=2):
+    return PluginSpec("ContactCompartment", ContactCompartmentParams(
+        energies=_random_table(n_types, seed), internal_energies=_random_table(n_types, seed + 1, -10, 30),
+        neighbor_order=neighbor_order))
 
 
 def fill_random_cells(sim, n_cells=8, seed=0, block=3, clusters=False):

@@ -24,8 +24,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "ClusterSurface": "ClusterSurface",
     "ClusterSurfaceTracker": "ClusterSurfaceTracker",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
-    "ContactCompartment": "ContactCompartment",
-    "ContactInternal": "ContactInternal",
     "ContactLocalFlex": "ContactLocalFlex",
     "ContactLocalProduct": "ContactLocalProduct",
     "ContactMultiCad": "ContactMultiCad",
@@ -104,4 +102,6 @@ EXPECTED_REQUIRES: dict[str, tuple[str, ...]] = {
     "Connectivity": (),
     "ConnectivityGlobal": (),
     "Contact": (),
+    "ContactInternal": (),
+    "ContactCompartment": (),
 }

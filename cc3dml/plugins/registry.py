@@ -16,6 +16,7 @@ MODULES: tuple[str, ...] = (
     "volume",
     "surface",
     "contact",
+    "contact_compartment",
     "trackers",
     "secretion",
     "pif_initializer",

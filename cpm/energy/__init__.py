@@ -22,6 +22,16 @@ def _contact(p, sim):
     return ContactTerm(p.params, sim.n_types, column=p.xml_name or "Contact")
 
 
+def _contact_internal(p, sim):
+    from cpm.energy.contact_internal import ContactInternalTerm
+    return ContactInternalTerm(p.params, sim.n_types)
+
+
+def _contact_compartment(p, sim):
+    from cpm.energy.contact_compartment import ContactCompartmentTerm
+    return ContactCompartmentTerm(p.params, sim.n_types)
+
+
 def _length_constraint(p, sim):
     from cpm.energy.length_constraint import NAME, LengthConstraintTerm
     column = p.xml_name if p.xml_name == "LengthConstraintLocalFlex" else NAME
@@ -54,6 +64,8 @@ TERMS = {
     "Volume": _volume,
     "Surface": _surface,
     "Contact": _contact,
+    "ContactInternal": _contact_internal,
+    "ContactCompartment": _contact_compartment,
     "FocalPointPlasticity": _focal_point_plasticity,
     "LengthConstraint": _length_constraint,
     "Connectivity": _connectivity,

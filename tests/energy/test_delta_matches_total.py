@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cpm.simulation import Simulation
-from tests.helpers import contact, fill_random_cells, make_model, surface, volume
+from tests.helpers import contact, contact_compartment, contact_internal, fill_random_cells, make_model, surface, volume
 
 GEOMS = [((14, 13, 1), ("NoFlux", "NoFlux", "NoFlux")),
          ((14, 13, 1), ("Periodic", "Periodic", "NoFlux")),
@@ -23,7 +23,11 @@ CASES = {
     "contact-NO1": lambda: [contact(neighbor_order=1)],
     "contact-NO3-weighted": lambda: [contact(neighbor_order=3, weight=True)],
     "all": lambda: [volume("by_cell"), surface("global"), contact(neighbor_order=2)],
+    "contact+internal-NO2": lambda: [contact(neighbor_order=2), contact_internal(neighbor_order=2)],
+    "internal-NO3-weighted": lambda: [contact_internal(neighbor_order=3, weight=True)],
+    "compartment-NO2": lambda: [contact_compartment(neighbor_order=2)],
 }
+CLUSTERED = {"all", "contact+internal-NO2", "internal-NO3-weighted", "compartment-NO2"}   # cells pair up in clusters
 
 
 def _check(sim, rs, n=150):
@@ -70,5 +74,5 @@ def test_delta_energy_equals_total_difference(case, geom):
     dims, bnd = geom
     model = make_model(dims, bnd, CASES[case](), neighbor_order=2)
     sim = Simulation(model, sampler="exact", seed=3)
-    fill_random_cells(sim, n_cells=10, seed=zlib.crc32(case.encode()) % 1000, block=3, clusters=(case == "all"))
+    fill_random_cells(sim, n_cells=10, seed=zlib.crc32(case.encode()) % 1000, block=3, clusters=(case in CLUSTERED))
     _check(sim, np.random.RandomState(7))

@@ -169,6 +169,38 @@ def test_contact_unknown_type_with_suggestion():
                    "(hint: did you mean 'Body'?)")
 
 
+# ------------------------------------------------------------------------------ compartments
+def test_contact_internal_table_and_neighbourhood():
+    m = parse(model_xml(body="""<Plugin Name="ContactInternal">
+        <Energy Type1="Body" Type2="Wall">7</Energy><Energy Type1="Body" Type2="Body">-2</Energy>
+        <NeighborOrder>2</NeighborOrder><WeightEnergyByDistance/></Plugin>"""))
+    c = m.plugin("ContactInternal").params
+    assert c.energies == {(1, 2): 7.0, (2, 1): 7.0, (1, 1): -2.0}
+    assert c.neighbor_order == 2 and c.weight_by_distance
+    assert not any("gives no energy" in w for w in m.warnings)      # unlisted internal pairs are normal
+
+
+def test_contact_compartment_two_tables_depth_and_ignored_weighting():
+    m = parse(model_xml(body=FULL_CONTACT.replace('Name="Contact"', 'Name="ContactCompartment"').replace(
+        "</Plugin>", '<InternalEnergy Type1="Body" Type2="Body">4</InternalEnergy><Depth>1.75</Depth>'
+                     "<WeightEnergyByDistance/></Plugin>"), dim='x="20" y="20" z="20"'))
+    c = m.plugin("ContactCompartment").params
+    assert c.energies[(0, 1)] == 16.0 and c.energies[(1, 1)] == 2.0
+    assert c.internal_energies == {(1, 1): 4.0}
+    assert c.depth == 1.75 and c.neighbor_order == 3
+    assert any("ContactCompartment ignores WeightEnergyByDistance" in w for w in m.warnings)
+
+
+def test_contact_compartment_errors_name_the_element():
+    msg = one_error(model_xml(body='<Plugin Name="ContactCompartment"><InternalEnergy Type1="Bdy" '
+                                   'Type2="Body">3</InternalEnergy></Plugin>'))
+    assert msg == ("model.xml:10: /CompuCell3D/Plugin[@Name='ContactCompartment']/InternalEnergy: "
+                   "unknown cell type 'Bdy' (hint: did you mean 'Body'?)")
+    msg = one_error(model_xml(body='<Plugin Name="ContactInternal"><Energy Type1="Body" '
+                                   'Type2="Body">x</Energy></Plugin>'))
+    assert "Internal contact energy Body-Body" in msg
+
+
 # ------------------------------------------------------------------------------ trackers, deps
 def test_trackers_and_implicit_dependencies_in_load_order():
     m = parse(model_xml(body="""<Plugin Name="Volume"/><Plugin Name="Surface"/><Plugin Name="CenterOfMass"/>
