@@ -130,6 +130,13 @@ class ContactCompartmentParams:
 
 
 @dataclass
+class CellOrientationParams:
+    lambda_: float = 0.0                       # <LambdaCellOrientation>
+    lambda_flex: bool = False                  # per-cell λ from Python (<LambdaFlex/> or no children)
+    algorithm: str = "PixelBased"              # or CenterOfMassBased (the energy is 0 either way)
+
+
+@dataclass
 class SurfaceTrackerParams:
     neighbor_order: int = 1
 

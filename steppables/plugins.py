@@ -243,6 +243,31 @@ class MomentOfInertiaPlugin(_LatticePlugin):
                                   "(cell.iXX ... cell.iYZ are)")
 
 
+class PolarizationVectorPlugin:
+    """CompuCell3D's ``polarizationVectorPlugin``: a float32 (x, y, z) per cell, (0, 0, 0) until
+    set.  Pure storage: no engine term reads it (CellOrientation's energy is 0, as in
+    CompuCell3D)."""
+
+    def __init__(self, session):
+        self._session = session
+        self._vec: dict[int, tuple[float, float, float]] = {}
+
+    def setPolarizationVector(self, cell, x, y, z):
+        cid = cell_id_of(cell, "setPolarizationVector")
+        if cid == 0:
+            raise ValueError("setPolarizationVector: Medium has no polarization vector")
+        self._vec[cid] = tuple(float(np.float32(v)) for v in (x, y, z))
+
+    def getPolarizationVector(self, cell) -> list[float]:
+        return list(self._vec.get(cell_id_of(cell, "getPolarizationVector"), (0.0, 0.0, 0.0)))
+
+    set_polarization_vector = setPolarizationVector
+    get_polarization_vector = getPolarizationVector
+
+    def __repr__(self):
+        return "<PolarizationVectorPlugin>"
+
+
 ON_DEMAND = {
     "VolumeTracker": VolumeTrackerPlugin,
     "CenterOfMass": CenterOfMassPlugin,
@@ -250,4 +275,5 @@ ON_DEMAND = {
     "PixelTracker": PixelTrackerPlugin,
     "BoundaryPixelTracker": BoundaryPixelTrackerPlugin,
     "MomentOfInertia": MomentOfInertiaPlugin,
+    "PolarizationVector": PolarizationVectorPlugin,
 }

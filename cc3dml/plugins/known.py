@@ -17,7 +17,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "AdhesionFlex": "AdhesionFlex",
     "BoundaryMonitor": "BoundaryMonitor",
     "CellBoundaryTracker": "CellBoundaryTracker",
-    "CellOrientation": "CellOrientation",
     "CellTypeMonitor": "CellTypeMonitor",
     "Chemotaxis": "Chemotaxis",
     "ChemotaxisDicty": "ChemotaxisDicty",
@@ -46,7 +45,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "PlasticityEnergy": "Plasticity",
     "PlasticityTracker": "PlasticityTracker",
     "Polarization23": "Polarization23",
-    "PolarizationVector": "PolarizationVector",
     "SecretionLocalFlex": "SecretionLocalFlex",
     "VectorFieldPolarization": "VectorFieldPolarization",
     "Viscosity": "Viscosity",
@@ -104,4 +102,6 @@ EXPECTED_REQUIRES: dict[str, tuple[str, ...]] = {
     "Contact": (),
     "ContactInternal": (),
     "ContactCompartment": (),
+    "PolarizationVector": (),
+    "CellOrientation": ("PolarizationVector", "CenterOfMass"),
 }

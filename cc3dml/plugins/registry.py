@@ -17,6 +17,7 @@ MODULES: tuple[str, ...] = (
     "surface",
     "contact",
     "contact_compartment",
+    "polarization",
     "trackers",
     "secretion",
     "pif_initializer",

@@ -32,6 +32,11 @@ def _contact_compartment(p, sim):
     return ContactCompartmentTerm(p.params, sim.n_types)
 
 
+def _cell_orientation(p, sim):
+    from cpm.energy.cell_orientation import CellOrientationTerm
+    return CellOrientationTerm(p.params)
+
+
 def _length_constraint(p, sim):
     from cpm.energy.length_constraint import NAME, LengthConstraintTerm
     column = p.xml_name if p.xml_name == "LengthConstraintLocalFlex" else NAME
@@ -66,6 +71,7 @@ TERMS = {
     "Contact": _contact,
     "ContactInternal": _contact_internal,
     "ContactCompartment": _contact_compartment,
+    "CellOrientation": _cell_orientation,
     "FocalPointPlasticity": _focal_point_plasticity,
     "LengthConstraint": _length_constraint,
     "Connectivity": _connectivity,

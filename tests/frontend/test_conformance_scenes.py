@@ -24,7 +24,7 @@ EXPECTED_NOT_IMPLEMENTED = {
     "FocalPointPlasticityCompartmentsPython_test_run": set(),
     "FocalPointPlasticityCustom_test_run": set(),
     "FocalPointPlasticity_test_run": set(),
-    "PolarizationOrientationExample_test_run": {"PolarizationVector", "CellOrientation"},
+    "PolarizationOrientationExample_test_run": set(),
     "amoebae_2D_secretion_test_run": {"Chemotaxis", "DiffusionSolverFE"},
     "amoebae_2D_test_run": {"Chemotaxis", "DiffusionSolverFE"},
     "bacterium_macrophage_periodic_test_run": {"Chemotaxis", "DiffusionSolverFE"},

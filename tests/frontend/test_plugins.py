@@ -340,3 +340,18 @@ def test_adding_a_parser_is_one_registration(monkeypatch):
     assert m.plugin("Viscosity").params == (-1.0, 0.0, 0.0)
     assert m.implicit == ["VolumeTracker", "CenterOfMass"]
     assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "Viscosity"]
+
+
+def test_cell_orientation_params_dependencies_and_zero_energy_warning():
+    m = parse(model_xml(body='<Plugin Name="CellOrientation"><LambdaCellOrientation>5</LambdaCellOrientation>'
+                             '<Algorithm>CenterOfMassBased</Algorithm></Plugin>'))
+    c = m.plugin("CellOrientation").params
+    assert c.lambda_ == 5.0 and not c.lambda_flex and c.algorithm == "CenterOfMassBased"
+    assert {"PolarizationVector", "CenterOfMass"} <= set(m.implicit)
+    assert m.load_order.index("PolarizationVector") < m.load_order.index("CellOrientation")
+    assert any("CellOrientation adds no energy" in w for w in m.warnings)
+    # no children at all: per-cell lambda from Python, as in CompuCell3D
+    assert parse(model_xml(body='<Plugin Name="CellOrientation"/>')).plugin("CellOrientation").params.lambda_flex
+    m = parse(model_xml(body='<Plugin Name="CellOrientation"><Algorithm>Fancy</Algorithm></Plugin>'))
+    assert m.plugin("CellOrientation").params.algorithm == "PixelBased"
+    assert any("CellOrientation Algorithm 'Fancy' is not one CompuCell3D knows" in w for w in m.warnings)

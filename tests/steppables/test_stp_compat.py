@@ -149,3 +149,29 @@ def test_writing_targets_every_mcs_never_recompiles(sampler):
     assert (len(sweep.signatures), len(K.set_pixels.signatures)) == sigs    # no new specialisation
     from cpm.cells import TARGET_VOLUME
     assert set(np.unique(sim.cells.cp[sim.cells.alive_ids(), TARGET_VOLUME])) <= set(range(10, 17))
+
+
+def test_polarization_vector_and_cell_orientation_handles():
+    from cc3dml.spec import CellOrientationParams, PluginSpec
+    sim = small_sim(plugins=[volume(), contact(), PluginSpec("PolarizationVector"),
+                             PluginSpec("CellOrientation", CellOrientationParams(lambda_=5.0))])
+
+    def body(s):
+        a, b = list(s.cell_list)[:2]
+        assert s.polarizationVectorPlugin is s.polarization_vector_plugin is not None
+        assert s.polarizationVectorPlugin.getPolarizationVector(a) == [0.0, 0.0, 0.0]
+        s.polarizationVectorPlugin.setPolarizationVector(a, 0.1, 1, -2)
+        assert s.polarizationVectorPlugin.getPolarizationVector(a) == [float(np.float32(0.1)), 1.0, -2.0]
+        assert s.polarizationVectorPlugin.getPolarizationVector(b) == [0.0, 0.0, 0.0]
+        s.cellOrientationPlugin.setLambdaCellOrientation(b, 3.5)
+        assert s.cellOrientationPlugin.getLambdaCellOrientation(b) == 3.5
+        assert s.cellOrientationPlugin.getLambdaCellOrientation(a) == 0.0
+        # the energy share stays 0 (CompuCell3D's CellOrientation contributes nothing)
+        eng = s._session.sim
+        i = [tk.name for tk in eng.term_kernels].index("CellOrientationEnergy")
+        g = eng.lattice.grid[:, :, 0]
+        xs, ys = np.nonzero((g[1:, :] != g[:-1, :]) & (g[1:, :] == a.id))
+        assert len(xs)
+        _, per_term = eng.delta_energy(int(eng.lattice.index(int(xs[0]), int(ys[0]), 0)), int(g[xs[0] + 1, ys[0]]))
+        assert per_term[i] == 0.0 and any(v != 0.0 for v in per_term)
+    in_start(body, sim)
