@@ -864,11 +864,5 @@ class SecretionBasePy(SteppableBasePy):
         self.runBeforeMCS = 1
 
 
-class MitosisSteppableBase(SteppableBasePy):
-    def __init__(self, frequency=1):
-        raise NotImplementedError("MitosisSteppableBase: cell division is not supported yet by cpm's "
-                                  "CompuCell3D layer")
-
-
-class MitosisSteppableClustersBase(MitosisSteppableBase):
-    pass
+# cell division lives in its own module (it needs SteppableBasePy, defined above)
+from .mitosis import MitosisSteppableBase, MitosisSteppableClustersBase  # noqa: E402

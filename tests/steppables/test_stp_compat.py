@@ -87,9 +87,6 @@ def test_not_supported_api_names_the_feature():
         with pytest.raises(NotImplementedError, match="simulator.getBoundaryStrategy"):
             s.simulator.getBoundaryStrategy()
     in_start(body)
-    from steppables.base import MitosisSteppableBase
-    with pytest.raises(NotImplementedError, match="cell division"):
-        MitosisSteppableBase(1)
 
 
 def test_plot_windows_are_headless_and_warn_once(capsys):
