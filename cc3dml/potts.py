@@ -132,10 +132,13 @@ def parse_potts(el, ctx: ParseContext) -> Optional[PottsSpec]:
     if (e := first("Flip2DimRatio")) is not None:
         v = ctx.float_text(e, "Flip2DimRatio")
         if v is not None:
-            if v <= 0:
-                ctx.error(e, f"Flip2DimRatio must be > 0, got {v:g}",
+            if v < 0:
+                ctx.error(e, f"Flip2DimRatio must be >= 0, got {v:g}",
                           "it is the number of copy attempts per lattice site per MCS; 1 is the usual value")
             else:
+                if v == 0:
+                    ctx.warn(e, "Flip2DimRatio 0: no copy attempts, the cells never move (as in CompuCell3D; "
+                                "used for field-only simulations)")
                 spec.flip2dim_ratio = v
 
     # boundaries --------------------------------------------------------------------
@@ -230,7 +233,7 @@ def parse_potts(el, ctx: ParseContext) -> Optional[PottsSpec]:
     spec.test_output_generate = first("TestOutputGenerate") is not None
     spec.test_run = first("TestRun") is not None
     if (e := first("DebugOutputFrequency")) is not None:
-        v = ctx.int_text(e, unsigned=True)
+        v = _debug_frequency(e, ctx)
         if v is not None:
             spec.debug_output_frequency = v
     return spec if dim is not None else None
@@ -248,9 +251,19 @@ def parse_metadata(el, ctx: ParseContext, potts: Optional[PottsSpec]) -> None:
                         f"thread (CompuCell3D's checkerboard order is not reproduced)")
     e = ctx.first(el, "DebugOutputFrequency")
     if e is not None:
-        v = ctx.int_text(e, unsigned=True)
+        v = _debug_frequency(e, ctx)
         if v is not None and potts is not None:
             potts.debug_output_frequency = v
+
+
+def _debug_frequency(e, ctx: ParseContext) -> Optional[int]:
+    """DebugOutputFrequency: CompuCell3D reads an unsigned number, so a negative one (demos
+    write -1) wraps to 'never'; 0 here means no debug output either."""
+    v = ctx.int_text(e)
+    if v is not None and v < 0:
+        ctx.warn(e, f"DebugOutputFrequency {v}: CompuCell3D reads it as unsigned (no debug output); ignored")
+        return 0
+    return v
 
 
 __all__ = ["parse_potts", "parse_metadata"]

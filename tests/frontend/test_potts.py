@@ -138,13 +138,21 @@ def test_missing_dimensions():
 
 
 def test_impossible_values():
-    msgs = errors(model_xml("<Flip2DimRatio>0</Flip2DimRatio><KBoltzman>-1</KBoltzman>"
+    msgs = errors(model_xml("<Flip2DimRatio>-0.5</Flip2DimRatio><KBoltzman>-1</KBoltzman>"
                             "<NeighborOrder>0</NeighborOrder><Steps>-3</Steps>")).messages()
     text = "\n".join(msgs)
-    assert "Flip2DimRatio must be > 0, got 0" in text
+    assert "Flip2DimRatio must be >= 0, got -0.5" in text
     assert "KBoltzman must be > 0, got -1" in text
     assert "NeighborOrder must be >= 1, got 0" in text
     assert len(msgs) == 3           # the second <Steps> is ignored (first wins), with a warning
+
+
+def test_values_compucell3d_tolerates():
+    # Flip2DimRatio 0 (field-only demos) and a negative DebugOutputFrequency (read as unsigned)
+    m = parse(model_xml("<Flip2DimRatio>0</Flip2DimRatio><DebugOutputFrequency>-1</DebugOutputFrequency>"))
+    assert m.potts.flip2dim_ratio == 0.0 and m.potts.debug_output_frequency == 0
+    assert any("Flip2DimRatio 0: no copy attempts" in w for w in m.warnings)
+    assert any("DebugOutputFrequency -1: CompuCell3D reads it as unsigned" in w for w in m.warnings)
 
 
 def test_unknown_potts_child_warns_with_suggestion():
