@@ -324,3 +324,46 @@ class FocalPointPlasticityParams:
     internal_max_total_links: dict[int, int] = field(default_factory=dict)   # <InternalMaxTotalNumberOfLinks>
     law_expression: Optional[str] = None       # <LinkConstituentLaw><Expression> (variables Lambda, Length, TargetLength)
     law_variables: dict[str, float] = field(default_factory=dict)            # its <Variable Name= Value=/>
+
+
+# ---------------------------------------------------------------- AdhesionFlex, ContactLocalProduct,
+# ContactMultiCad: contact energies from per-cell molecule levels
+@dataclass
+class AdhesionFlexParams:
+    """AdhesionFlex: J(σ, σ') = −Σ_ij F(d_σ[i], d_σ'[j]) · B[i][j] per neighbour pair."""
+    molecules: list[str] = field(default_factory=list)          # <AdhesionMolecule> names = index order
+    densities: dict[int, list[float]] = field(default_factory=dict)   # type -> density per molecule (listed types)
+    binding: dict[tuple[int, int], float] = field(default_factory=dict)  # molecule index pair, symmetric
+    formula: str = "min(Molecule1,Molecule2)"  # <BindingFormula><Formula> (variables Molecule1, Molecule2)
+    neighbor_order: int = 1
+    depth: Optional[float] = None
+    weight_by_distance: bool = False
+
+
+@dataclass
+class ContactLocalProductParams:
+    """ContactLocalProduct: J = offset − g(c_σ, c_σ') · K(τ, τ') (cell-cell), offset − K(τ, 0) or
+    offset − c_σ[1] (cell-Medium, ``medium_local``)."""
+    specificity: dict[tuple[int, int], float] = field(default_factory=dict)  # K, symmetric
+    function: str = "linear"                   # linear | quadratic | min | custom (the effective one)
+    medium_local: bool = False                 # UseMediumLocal, where CompuCell3D honours it
+    expression: Optional[str] = None           # <CustomFunction><Expression> (function "custom")
+    variables: tuple[str, ...] = ("J1", "J2")  # its two <Variable> names: the cell's, the neighbour's c[0]
+    energy_offset: float = 0.0                 # <EnergyOffset> (float32 in CompuCell3D)
+    neighbor_order: int = 1
+    depth: Optional[float] = None
+    weight_by_distance: bool = False
+
+
+@dataclass
+class ContactMultiCadParams:
+    """ContactMultiCad: J = offset + E(τ, τ') − Σ_ij c_σ[i] c_σ'[j] S[i][j] (cell-cell),
+    offset + E(τ, 0) (cell-Medium)."""
+    energies: dict[tuple[int, int], float] = field(default_factory=dict)     # <Energy>, symmetric
+    cadherins: list[str] = field(default_factory=list)         # sorted names (CompuCell3D's std::set order)
+    specificity: dict[tuple[int, int], float] = field(default_factory=dict)  # cadherin index pair, symmetric
+    energy_offset: float = 0.0
+    neighbor_order: int = 1
+    depth: Optional[float] = None
+    weight_by_distance: bool = False
+    missing_pairs: list[tuple[int, int]] = field(default_factory=list)    # type pairs without <Energy> (0)

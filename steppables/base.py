@@ -308,6 +308,13 @@ class SteppableBasePy(SteppablePy):
         for k, v in source_cell.dict.items():
             if k not in skip:
                 target_cell.dict[k] = copy.deepcopy(v)
+        # plugin data CompuCell3D copies too (PySteppables.clone_attributes)
+        af = getattr(self, "adhesionFlexPlugin", None)
+        if af is not None and hasattr(af, "assignNewAdhesionMoleculeDensityVector"):
+            af.assignNewAdhesionMoleculeDensityVector(target_cell, af.getAdhesionMoleculeDensityVector(source_cell))
+        clp = getattr(self, "contactLocalProductPlugin", None)
+        if clp is not None and hasattr(clp, "setCadherinConcentrationVec"):
+            clp.setCadherinConcentrationVec(target_cell, clp.getCadherinConcentrationVec(source_cell))
 
     cloneAttributes = clone_attributes
 

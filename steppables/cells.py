@@ -33,7 +33,7 @@ WRITABLE = ("type", "targetVolume", "lambdaVolume", "targetSurface", "lambdaSurf
             "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl", "connectivityOn")
 # CompuCell3D CellG members this engine does not provide (yet)
 NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "lX", "lY", "lZ", "ecc", "targetClusterSurface",
-                "lambdaClusterSurface", "clusterSurface", "subtype", "extraAttribPtr", "pyAttrib", "sbml",
+                "lambdaClusterSurface", "clusterSurface", "subtype", "pyAttrib", "sbml",
                 "maboss")
 
 
@@ -208,6 +208,13 @@ class CellG:
                              f'modified, not replaced (as in CompuCell3D)')
 
     dict = property(_get_dict, _set_dict)
+
+    @property
+    def extraAttribPtr(self):
+        """The handle CompuCell3D's plugin data accessors take: ``accessor.get(cell.extraAttribPtr)``
+        (AdhesionFlex, ContactLocalProduct, ContactMultiCad)."""
+        from cpm.energy.cell_vectors import ExtraAttribPtr
+        return ExtraAttribPtr(self._id)
 
     for _n in NOT_PROVIDED:
         locals()[_n] = _not_provided(_n)

@@ -56,8 +56,15 @@ class LawError(ValueError):
         self.hint = hint
 
 
-def compile_law(expression: str, variables: Optional[dict[str, float]] = None):
+def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
+                builtins: tuple[str, ...] = BUILTIN_VARS, where: str = "LinkConstituentLaw",
+                example: str = "Lambda*(Length-TargetLength)^2"):
     """Compile a LinkConstituentLaw expression into ``(program, constants, stack_depth)``.
+
+    ``builtins`` names the (at most three) run-time variables, in the order of the
+    evaluator's arguments (``OP_VAR`` 0, 1, 2); ``where`` and ``example`` only shape the
+    messages.  Other plugins' formulas (AdhesionFlex's ``<BindingFormula>``,
+    ContactLocalProduct's ``<CustomFunction>``) use the same compiler with their variables.
 
     ``program`` is a list of ``(opcode, argument)`` pairs in postfix order; ``constants`` a
     list of floats (numbers, ``_pi``/``_e`` and the ``<Variable>`` values, which are
@@ -68,18 +75,18 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None):
     variables = dict(variables or {})
     text = (expression or "").strip()
     if not text:
-        raise LawError("the expression is empty", "write e.g. Lambda*(Length-TargetLength)^2")
+        raise LawError("the expression is empty", f"write e.g. {example}")
     if "**" in text:
         raise LawError("'**' is not muParser syntax", "write powers with ^, e.g. (Length-TargetLength)^2")
     for bad, hint in (("&&", "logical operators are not supported"), ("||", "logical operators are not supported"),
                       ("?", "the ?: operator is not supported")):
         if bad in text:
-            raise LawError(f"'{bad}' is not supported in LinkConstituentLaw here", hint)
+            raise LawError(f"'{bad}' is not supported in {where} here", hint)
     try:
         tree = ast.parse(text.replace("^", "**"), mode="eval")
     except SyntaxError as e:
         raise LawError(f"cannot parse the expression {text!r}: {e.msg}",
-                       "use numbers, + - * / ^, parentheses, math functions and Lambda, Length, TargetLength")
+                       "use numbers, + - * / ^, parentheses, math functions and " + ", ".join(builtins))
     prog: list[tuple[int, int]] = []
     consts: list[float] = []
     depth = [0, 0]                       # current, maximum
@@ -93,7 +100,9 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None):
         consts.append(float(v))
         push(OP_CONST, len(consts) - 1)
 
-    names = list(BUILTIN_VARS) + list(variables) + list(CONSTANTS)
+    if len(builtins) > 3:
+        raise ValueError("compile_law: at most three run-time variables")
+    names = list(builtins) + list(variables) + list(CONSTANTS)
 
     def visit(n):
         if isinstance(n, ast.Expression):
@@ -101,8 +110,8 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None):
         if isinstance(n, ast.Constant) and isinstance(n.value, (int, float)) and not isinstance(n.value, bool):
             return const(n.value)
         if isinstance(n, ast.Name):
-            if n.id in BUILTIN_VARS:
-                return push(OP_VAR, BUILTIN_VARS.index(n.id))
+            if n.id in builtins:
+                return push(OP_VAR, builtins.index(n.id))
             if n.id in variables:
                 return const(variables[n.id])
             if n.id in CONSTANTS:

@@ -14,7 +14,6 @@ from __future__ import annotations
 NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     # used by the protocell model: parsers to come
     # the rest of CompuCell3D
-    "AdhesionFlex": "AdhesionFlex",
     "BoundaryMonitor": "BoundaryMonitor",
     "CellBoundaryTracker": "CellBoundaryTracker",
     "CellTypeMonitor": "CellTypeMonitor",
@@ -24,8 +23,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "ClusterSurfaceTracker": "ClusterSurfaceTracker",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
     "ContactLocalFlex": "ContactLocalFlex",
-    "ContactLocalProduct": "ContactLocalProduct",
-    "ContactMultiCad": "ContactMultiCad",
     "ContactOrientation": "ContactOrientation",
     "ConvergentExtension": "ConvergentExtension",
     "Curvature": "Curvature",
@@ -100,6 +97,9 @@ EXPECTED_REQUIRES: dict[str, tuple[str, ...]] = {
     "Connectivity": (),
     "ConnectivityGlobal": (),
     "Contact": (),
+    "AdhesionFlex": (),
+    "ContactLocalProduct": (),
+    "ContactMultiCad": (),
     "ContactInternal": (),
     "ContactCompartment": (),
     "PolarizationVector": (),

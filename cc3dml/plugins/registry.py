@@ -27,6 +27,9 @@ MODULES: tuple[str, ...] = (
     "connectivity",
     "external_potential",
     "focal_point_plasticity",
+    "adhesion_flex",
+    "contact_local_product",
+    "contact_multi_cad",
 )
 
 _BY_KIND: Optional[dict[str, dict[str, ElementParser]]] = None

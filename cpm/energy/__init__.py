@@ -37,6 +37,21 @@ def _cell_orientation(p, sim):
     return CellOrientationTerm(p.params)
 
 
+def _adhesion_flex(p, sim):
+    from cpm.energy.adhesion_flex import AdhesionFlexTerm
+    return AdhesionFlexTerm(p.params, sim, column=p.xml_name or "AdhesionFlex")
+
+
+def _contact_local_product(p, sim):
+    from cpm.energy.contact_local_product import ContactLocalProductTerm
+    return ContactLocalProductTerm(p.params, sim, column=p.xml_name or "ContactLocalProduct")
+
+
+def _contact_multi_cad(p, sim):
+    from cpm.energy.contact_multi_cad import ContactMultiCadTerm
+    return ContactMultiCadTerm(p.params, sim, column=p.xml_name or "ContactMultiCad")
+
+
 def _length_constraint(p, sim):
     from cpm.energy.length_constraint import NAME, LengthConstraintTerm
     column = p.xml_name if p.xml_name == "LengthConstraintLocalFlex" else NAME
@@ -77,6 +92,9 @@ TERMS = {
     "Connectivity": _connectivity,
     "ConnectivityGlobal": _connectivity_global,
     "ExternalPotential": _external_potential,
+    "AdhesionFlex": _adhesion_flex,
+    "ContactLocalProduct": _contact_local_product,
+    "ContactMultiCad": _contact_multi_cad,
 }
 
 

@@ -8,14 +8,14 @@ from fe_helpers import CONFORMANCE
 
 # scene folder -> features it needs that are not implemented yet (empty: loads completely)
 EXPECTED_NOT_IMPLEMENTED = {
-    "AdhesionFlexPython_test_run": {"AdhesionFlex"},
-    "AdhesionFlexXML_test_run": {"AdhesionFlex"},
+    "AdhesionFlexPython_test_run": set(),
+    "AdhesionFlexXML_test_run": set(),
     "ChemotaxisCompartment_test_run": {"Chemotaxis", "DiffusionSolverFE"},
     "CompartmentExampleNewStyle_test_run": set(),
     "CompartmentExample_test_run": set(),
-    "ContactLocalProductExampleCustomFunction_test_run": {"ContactLocalProduct"},
-    "ContactLocalProductExample_test_run": {"ContactLocalProduct"},
-    "ContactMultiCad_test_run": {"ContactMultiCad"},
+    "ContactLocalProductExampleCustomFunction_test_run": set(),
+    "ContactLocalProductExample_test_run": set(),
+    "ContactMultiCad_test_run": set(),
     "ConvergentExtension_test_run": {"ConvergentExtension"},
     "Curvature_test_run": {"LatticeType Hexagonal", "Curvature"},
     "ExternalPotential_test_run": set(),

@@ -269,11 +269,11 @@ def test_unknown_plugin_with_suggestion():
 
 
 def test_not_implemented_plugin_is_reported_as_such():
-    e = errors(model_xml(body='<Plugin Name="AdhesionFlex"/><Plugin Name="Chemotaxis"/>'))
+    e = errors(model_xml(body='<Plugin Name="OrientedContact"/><Plugin Name="Chemotaxis"/>'))
     assert e.only_not_implemented
-    assert e.not_implemented == ["AdhesionFlex", "Chemotaxis"]
-    assert e.messages()[0] == ("model.xml:10: /CompuCell3D/Plugin[@Name='AdhesionFlex']: plugin "
-                               "AdhesionFlex is a CompuCell3D plugin that is not implemented yet")
+    assert e.not_implemented == ["OrientedContact", "Chemotaxis"]
+    assert e.messages()[0] == ("model.xml:10: /CompuCell3D/Plugin[@Name='OrientedContact']: plugin "
+                               "OrientedContact is a CompuCell3D plugin that is not implemented yet")
     # mixed with a real error: still both reported, but not "only not implemented"
     e = errors(model_xml(body='<Plugin Name="Chemotaxis"/><Plugin Name="Volum"/>'))
     assert not e.only_not_implemented and len(e.real_errors) == 1 and e.spec is None

@@ -1,0 +1,318 @@
+"""AdhesionFlex: contact energy from per-cell adhesion-molecule densities (CompuCell3D
+``plugins/AdhesionFlex``).
+
+ΔE of the copy tgt: old → new sums, over the plugin's neighbours q of tgt (its own
+NeighborOrder/Depth), ``−J(old, σq)`` where σq ≠ old and ``+J(new, σq)`` where σq ≠ new,
+skipping pairs of two cells of one cluster, each divided by the distance with
+WeightEnergyByDistance — the loop of Contact — with the pair energy
+
+    J(a, b) = −Σ_i Σ_j F(d_a[i], d_b[j]) · B[i][j]
+
+where ``a`` is the non-Medium cell of the pair (a Medium first argument is swapped, as
+CompuCell3D does), d the density vectors (float32; Medium has its own vector, row 0 here),
+B the symmetric binding matrix (double) and F the BindingFormula of (Molecule1, Molecule2),
+evaluated in double by the compiled postfix program shared with FocalPointPlasticity's
+LinkConstituentLaw.  With a formula that is not symmetric in its two variables J(a, b) ≠
+J(b, a); ``total`` then takes ½ Σ over ordered neighbour pairs, of which CompuCell3D's ΔE is
+not exactly a difference (it has no total energy).
+
+Densities (CompuCell3D's semantics, reproduced because its recorded AdhesionFlexPython trace
+shows them): every cell starts with a one-element vector [0]; Medium with zeros, one per
+molecule.  **At the first energy evaluation** (the first sweep, replay or Python ΔE: this
+term's ``before_sweep``) every live cell's vector is replaced by its type's
+``<AdhesionMoleculeDensity>`` values (zeros for a type without any) and Medium's by Medium's
+row if the XML has one — overwriting whatever a steppable's ``start()`` set, unless it called
+``overrideInitialization()``.  CompuCell3D's recorded AdhesionFlexPython run is identical,
+row for row, to AdhesionFlexXML although its steppable sets new densities in ``start()``.
+Cells created later keep the one-element [0] (CompuCell3D reads past its end for the other
+molecules, undefined behaviour; here they read 0).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from cpm.cells import CLUSTER, TYPE
+from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+from cpm.energy.focal_point_plasticity import eval_custom
+from cpm.kernels.jit import hot, term
+from cpm.neighbors import interior, neighbor_at
+
+NAME = "AdhesionFlex"
+ERROR_DENSITY = -1000000.0          # CompuCell3D's errorDensity for a missing cell or molecule
+
+
+@hot
+def pair_energy(a, b, D, B, nmol, code, consts, stack):
+    """J(a, b); a and b are never both Medium."""
+    if a == 0:
+        a, b = b, a
+    e = 0.0
+    for i in range(nmol):
+        m1 = np.float64(D[a, i])
+        for j in range(nmol):
+            e -= eval_custom(code, consts, stack, m1, np.float64(D[b, j]), 0.0) * B[i, j]
+    return e
+
+
+@term
+def delta(idx, x, y, z, new, old, S, P):
+    field = S[0]
+    dims = S[1]
+    per = S[2]
+    ci = S[3]
+    D = P[0]
+    B = P[1]
+    off = P[2]
+    dist = P[3]
+    flat = P[4]
+    inner = interior(x, y, z, P[5], dims)
+    code = P[6]
+    consts = P[7]
+    stack = P[8]
+    nmol = P[9][0]
+    cn = ci[new, CLUSTER]
+    co = ci[old, CLUSTER]
+    e = 0.0
+    for k in range(off.shape[0]):
+        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
+        if q < 0:
+            continue
+        s = field[q]
+        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
+        if s != old and (cs != co or cs == 0):
+            e -= pair_energy(old, s, D, B, nmol, code, consts, stack) / dist[k]
+        if s != new and (cs != cn or cs == 0):
+            e += pair_energy(new, s, D, B, nmol, code, consts, stack) / dist[k]
+    return e
+
+
+def _program(formula: str, variables=("Molecule1", "Molecule2")):
+    from cc3dml.plugins.focal_point_plasticity import compile_law
+    prog, consts, depth = compile_law(formula, builtins=tuple(variables))
+    return (np.array(prog, dtype=np.int64).reshape(-1, 2), np.array(consts + [0.0], dtype=np.float64),
+            np.zeros(depth + 1, dtype=np.float64), prog, consts)
+
+
+class AdhesionFlexTerm(VectorContactTerm):
+    name = NAME
+
+    def __init__(self, params, sim, column: str = NAME):
+        self.molecules = list(params.molecules)
+        self.nmol = len(self.molecules)
+        super().__init__(params, sim, min_width=max(self.nmol, 1), default_length=1, column=column)
+        self.index = {m: i for i, m in enumerate(self.molecules)}
+        self.B = np.zeros((max(self.nmol, 1), max(self.nmol, 1)), dtype=np.float64)
+        for (i, j), v in params.binding.items():
+            self.B[i, j] = v
+        self.type_densities = {int(t): [float(np.float32(v)) for v in d] for t, d in params.densities.items()}
+        self.code, self.consts, self.stack, self._prog, self._consts = _program(params.formula)
+        self.cfg = np.array([self.nmol], dtype=np.int64)
+        self.vec.assign(0, [0.0] * self.nmol)          # Medium: zeros, one per molecule (update())
+        self.initialized = False
+        self.plugin = AdhesionFlexPlugin(self)
+
+    def _pack(self):
+        return (self.vec.values, self.B, self.off, self.dist, self.flat, self.margin, self.code, self.consts,
+                self.stack, self.cfg)
+
+    # ---------------------------------------------------------------- CompuCell3D's deferred initialisation
+    def _initial_rows(self, sim):
+        """(cell id, density vector) pairs the deferred initialisation writes."""
+        ci = sim.cells.ci
+        zeros = [0.0] * self.nmol
+        rows = [(int(c), self.type_densities.get(int(ci[c, TYPE]), zeros)) for c in sim.cells.alive_ids()]
+        if 0 in self.type_densities:
+            rows.append((0, self.type_densities[0]))
+        return rows
+
+    def initialize_densities(self, sim):
+        """``initializeAdhesionMoleculeDensityVector``: type densities to every live cell and Medium."""
+        if self.initialized:
+            return
+        grown = False
+        for c, d in self._initial_rows(sim):
+            grown |= self.vec.assign(c, d)
+        self.initialized = True
+        self.repack(grown)
+
+    def before_sweep(self, sim):
+        self.initialize_densities(sim)
+
+    def effective_values(self, sim):
+        if self.initialized:
+            return self.vec.values
+        v = self.vec.values.copy()
+        for c, d in self._initial_rows(sim):
+            v[c, :] = 0.0
+            v[c, : len(d)] = d
+        return v
+
+    # ---------------------------------------------------------------- reference pair energy (Python)
+    def formula_value(self, m1: float, m2: float) -> float:
+        from cc3dml.plugins.focal_point_plasticity import evaluate_law
+        return float(evaluate_law(self._prog, self._consts, m1, m2, 0.0))
+
+    def pair_energy(self, a, b, values) -> float:
+        if a == 0:
+            a, b = b, a
+        e = 0.0
+        for i in range(self.nmol):
+            for j in range(self.nmol):
+                e -= self.formula_value(float(values[a, i]), float(values[b, j])) * self.B[i, j]
+        return e
+
+
+class AdhesionFlexPlugin:
+    """``self.adhesionFlexPlugin``: CompuCell3D's AdhesionFlexPlugin methods.  Cells are CellG
+    views or ids; ``None`` is Medium only where CompuCell3D accepts it (getters give
+    ``ERROR_DENSITY``, setters do nothing).  Densities are stored as float32."""
+
+    def __init__(self, term: AdhesionFlexTerm):
+        self._t = term
+
+    def __repr__(self):
+        return f"<AdhesionFlexPlugin molecules={self._t.molecules}>"
+
+    # ---- helpers
+    def _index(self, name):
+        return self._t.index.get(str(name))
+
+    def _vec(self):
+        return self._t.vec
+
+    # ---- molecule names and binding parameters
+    def getAdhesionMoleculeNameVec(self):
+        return list(self._t.molecules)
+
+    def getBindingParameterArray(self):
+        n = self._t.nmol
+        return [[float(self._t.B[i, j]) for j in range(n)] for i in range(n)]
+
+    def setBindingParameterDirect(self, moleculeName1, moleculeName2, parameter):
+        i, j = self._index(moleculeName1), self._index(moleculeName2)
+        for name, k in ((moleculeName1, i), (moleculeName2, j)):
+            if k is None:
+                raise ValueError(f"setBindingParameterDirect: molecule name:{name} not found! "
+                                 f"(molecules: {', '.join(self._t.molecules)})")
+        self.setBindingParameterByIndexDirect(i, j, parameter)
+
+    def setBindingParameterByIndexDirect(self, _idx1, _idx2, parameter):
+        i, j = int(_idx1), int(_idx2)
+        n = self._t.nmol
+        if not (0 <= i < n and 0 <= j < n):
+            raise IndexError(f"setBindingParameterByIndexDirect: molecule indices must be in 0..{n - 1}, "
+                             f"got {i}, {j}")
+        self._t.B[i, j] = float(parameter)
+        self._t.B[j, i] = float(parameter)
+
+    # ---- per-cell densities
+    def setAdhesionMoleculeDensity(self, cell, moleculeName, density):
+        if cell is None:
+            return
+        k = self._index(moleculeName)
+        if k is not None:           # an unknown molecule name is ignored, as in CompuCell3D
+            self._t.repack(self._vec().assign_value(cell_id(cell), k, density))
+
+    def setAdhesionMoleculeDensityByIndex(self, cell, _idx, density):
+        if cell is None:
+            return
+        self._vec().set(cell_id(cell), int(_idx), density)     # outside the vector: ignored
+
+    def setAdhesionMoleculeDensityVector(self, cell, _denVec):
+        c = cell_id(cell, "setAdhesionMoleculeDensityVector")
+        vec = list(_denVec)
+        if len(vec) == self._vec().length(c):   # only a vector of the same size is assigned
+            self._t.repack(self._vec().assign(c, vec))
+
+    def assignNewAdhesionMoleculeDensityVector(self, cell, _denVec):
+        self._t.repack(self._vec().assign(cell_id(cell, "assignNewAdhesionMoleculeDensityVector"), list(_denVec)))
+
+    def getAdhesionMoleculeDensity(self, cell, moleculeName):
+        k = self._index(moleculeName)
+        if cell is None or k is None:
+            return ERROR_DENSITY
+        return self._vec().value(cell_id(cell), k)
+
+    def getAdhesionMoleculeDensityByIndex(self, cell, _idx):
+        if cell is None:
+            return ERROR_DENSITY
+        return self._vec().value(cell_id(cell), int(_idx), ERROR_DENSITY)
+
+    def getAdhesionMoleculeDensityVector(self, cell):
+        if cell is None:
+            return [ERROR_DENSITY]
+        return self._vec().get(cell_id(cell))
+
+    # ---- Medium
+    def setMediumAdhesionMoleculeDensity(self, moleculeName, density):
+        k = self._index(moleculeName)
+        if k is not None:
+            self._t.repack(self._vec().assign_value(0, k, density))
+
+    def setMediumAdhesionMoleculeDensityByIndex(self, _idx, density):
+        self._vec().set(0, int(_idx), density)
+
+    def setMediumAdhesionMoleculeDensityVector(self, _denVec):
+        vec = list(_denVec)
+        if len(vec) == self._vec().length(0):
+            self._t.repack(self._vec().assign(0, vec))
+
+    def assignNewMediumAdhesionMoleculeDensityVector(self, _denVec):
+        self._t.repack(self._vec().assign(0, list(_denVec)))
+
+    def getMediumAdhesionMoleculeDensity(self, moleculeName):
+        k = self._index(moleculeName)
+        return ERROR_DENSITY if k is None else self._vec().value(0, k)
+
+    def getMediumAdhesionMoleculeDensityByIndex(self, _idx):
+        return self._vec().value(0, int(_idx), ERROR_DENSITY)
+
+    def getMediumAdhesionMoleculeDensityVector(self):
+        return self._vec().get(0)
+
+    def overrideInitialization(self):
+        """Skip the deferred initialisation from the type densities (keeps what Python set)."""
+        self._t.initialized = True
+
+    # ---- the data accessor (``accessor.get(cell.extraAttribPtr).adhesionMoleculeDensityVec``)
+    def getAdhesionFlexDataAccessorPtr(self):
+        return _Accessor(self._t)
+
+
+class AdhesionFlexData:
+    """CompuCell3D's AdhesionFlexData of one cell: a live view of its density vector."""
+
+    def __init__(self, term, c):
+        self._t, self._c = term, c
+
+    @property
+    def adhesionMoleculeDensityVec(self):
+        return self._t.vec.get(self._c)
+
+    @adhesionMoleculeDensityVec.setter
+    def adhesionMoleculeDensityVec(self, vec):
+        self._t.repack(self._t.vec.assign(self._c, list(vec)))
+
+    def assignValue(self, _pos, _value):
+        self._t.repack(self._t.vec.assign_value(self._c, int(_pos), _value))
+
+    def getValue(self, _pos):
+        return self._t.vec.value(self._c, int(_pos))
+
+    def assignAdhesionMoleculeDensityVector(self, _adhesionVector):
+        self.adhesionMoleculeDensityVec = _adhesionVector
+
+
+class _Accessor:
+    def __init__(self, term):
+        self._t = term
+
+    def get(self, extra_attrib_ptr):
+        return AdhesionFlexData(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
+
+
+def get_plugin(sim):
+    for t in getattr(sim, "terms", ()):
+        if isinstance(t, AdhesionFlexTerm):
+            return t.plugin
+    return None

@@ -1,0 +1,213 @@
+"""ContactLocalProduct: contact energy scaled by per-cell cadherin levels (CompuCell3D
+``plugins/ContactLocalProduct``).
+
+The neighbour loop is Contact's (own NeighborOrder/Depth, pairs of one cluster skipped,
+WeightEnergyByDistance divides by the distance); the pair energy of cells a, b (a the
+non-Medium one) with levels c (CompuCell3D's ``jVec``, float32, two entries per cell by
+default, both 0) is
+
+    cell-cell:    offset − g(c_a[0], c_b[0]) · K(τa, τb)
+    cell-Medium:  offset − K(τa, Medium),  or  offset − c_a[1]  with UseMediumLocal
+
+with g = c·c' (linear, the default), c·c·c'·c' (quadratic), min(c, c'), products and min in
+float32 as CompuCell3D's ``float`` arithmetic, or the CustomFunction expression of the two
+levels (double).  ``offset`` is EnergyOffset rounded to float32 (a ``float`` member there).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from cpm.cells import CLUSTER, TYPE
+from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+from cpm.energy.focal_point_plasticity import eval_custom
+from cpm.kernels.jit import hot, term
+from cpm.neighbors import interior, neighbor_at
+
+NAME = "ContactLocalProduct"
+LINEAR, QUADRATIC, MIN, CUSTOM = 0, 1, 2, 3
+FUNCTIONS = {"linear": LINEAR, "quadratic": QUADRATIC, "min": MIN, "custom": CUSTOM}
+C_FN, C_MEDIUM_LOCAL = 0, 1
+
+
+@hot
+def pair_energy(a, b, ci, jv, K, cfg, offset, code, consts, stack):
+    """J(a, b); a and b are never both Medium."""
+    if a == 0:
+        a, b = b, a
+    ta = ci[a, TYPE]
+    if b != 0:
+        ca = np.float32(jv[a, 0])
+        cb = np.float32(jv[b, 0])
+        fn = cfg[C_FN]
+        if fn == LINEAR:
+            g = np.float64(ca * cb)
+        elif fn == QUADRATIC:
+            g = np.float64(ca * ca * cb * cb)
+        elif fn == MIN:
+            g = np.float64(ca if ca < cb else cb)
+        else:
+            g = eval_custom(code, consts, stack, np.float64(ca), np.float64(cb), 0.0)
+        return offset - g * K[ta, ci[b, TYPE]]
+    if cfg[C_MEDIUM_LOCAL] != 0:
+        return offset - np.float64(jv[a, 1])
+    return offset - K[ta, 0]
+
+
+@term
+def delta(idx, x, y, z, new, old, S, P):
+    field = S[0]
+    dims = S[1]
+    per = S[2]
+    ci = S[3]
+    jv = P[0]
+    K = P[1]
+    off = P[2]
+    dist = P[3]
+    flat = P[4]
+    inner = interior(x, y, z, P[5], dims)
+    cfg = P[6]
+    offset = P[7][0]
+    code = P[8]
+    consts = P[9]
+    stack = P[10]
+    cn = ci[new, CLUSTER]
+    co = ci[old, CLUSTER]
+    e = 0.0
+    for k in range(off.shape[0]):
+        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
+        if q < 0:
+            continue
+        s = field[q]
+        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
+        if s != old and (cs != co or cs == 0):
+            e -= pair_energy(old, s, ci, jv, K, cfg, offset, code, consts, stack) / dist[k]
+        if s != new and (cs != cn or cs == 0):
+            e += pair_energy(new, s, ci, jv, K, cfg, offset, code, consts, stack) / dist[k]
+    return e
+
+
+class ContactLocalProductTerm(VectorContactTerm):
+    name = NAME
+
+    def __init__(self, params, sim, column: str = NAME):
+        super().__init__(params, sim, min_width=2, default_length=2, column=column)
+        nt = sim.n_types
+        self.K = np.zeros((nt, nt), dtype=np.float64)
+        for (a, b), v in params.specificity.items():
+            self.K[a, b] = v
+        self.cfg = np.array([FUNCTIONS[params.function], 1 if params.medium_local else 0], dtype=np.int64)
+        self.offset = np.array([float(np.float32(params.energy_offset))], dtype=np.float64)
+        self._prog, self._consts = [], []
+        self.code, self.consts, self.stack = np.zeros((0, 2), dtype=np.int64), np.zeros(1), np.zeros(1)
+        if params.expression is not None:
+            from cc3dml.plugins.focal_point_plasticity import compile_law
+            self._prog, self._consts, depth = compile_law(params.expression, builtins=tuple(params.variables))
+            self.code = np.array(self._prog, dtype=np.int64).reshape(-1, 2)
+            self.consts = np.array(self._consts + [0.0], dtype=np.float64)
+            self.stack = np.zeros(depth + 1, dtype=np.float64)
+        self.plugin = ContactLocalProductPlugin(self)
+
+    def _pack(self):
+        return (self.vec.values, self.K, self.off, self.dist, self.flat, self.margin, self.cfg, self.offset,
+                self.code, self.consts, self.stack)
+
+    def pair_energy(self, a, b, values) -> float:
+        if a == 0:
+            a, b = b, a
+        ci = self.sim.cells.ci
+        ta = int(ci[a, TYPE])
+        off = float(self.offset[0])
+        if b == 0:
+            return off - (float(values[a, 1]) if self.cfg[C_MEDIUM_LOCAL] else float(self.K[ta, 0]))
+        ca, cb = np.float32(values[a, 0]), np.float32(values[b, 0])
+        fn = int(self.cfg[C_FN])
+        if fn == LINEAR:
+            g = float(np.float32(ca * cb))
+        elif fn == QUADRATIC:
+            g = float(np.float32(np.float32(np.float32(ca * ca) * cb) * cb))
+        elif fn == MIN:
+            g = float(min(ca, cb))
+        else:
+            from cc3dml.plugins.focal_point_plasticity import evaluate_law
+            g = float(evaluate_law(self._prog, self._consts, float(ca), float(cb), 0.0))
+        return off - g * float(self.K[ta, int(ci[b, TYPE])])
+
+
+class ContactLocalProductPlugin:
+    """``self.contactLocalProductPlugin``: CompuCell3D's ContactLocalProductPlugin methods.
+    Cells are CellG views or ids (Medium has no levels: None raises TypeError, where
+    CompuCell3D would crash).  Levels are stored as float32."""
+
+    def __init__(self, term: ContactLocalProductTerm):
+        self._t = term
+
+    def __repr__(self):
+        return "<ContactLocalProductPlugin>"
+
+    def setJVecValue(self, cell, _index, _value):
+        c, i = cell_id(cell, "setJVecValue"), int(_index)
+        if not self._t.vec.set(c, i, _value):
+            raise IndexError(f"setJVecValue: cell {c}'s cadherin vector has {self._t.vec.length(c)} entries, "
+                             f"index {i} is outside it (setCadherinConcentrationVec assigns a longer one)")
+
+    def getJVecValue(self, cell, _index):
+        c, i = cell_id(cell, "getJVecValue"), int(_index)
+        if not 0 <= i < self._t.vec.length(c):
+            raise IndexError(f"getJVecValue: cell {c}'s cadherin vector has {self._t.vec.length(c)} entries, "
+                             f"index {i} is outside it")
+        return self._t.vec.value(c, i)
+
+    def setCadherinConcentration(self, cell, _index, _value):
+        self.setJVecValue(cell, _index, _value)
+
+    def getCadherinConcentration(self, cell, _index):
+        return self.getJVecValue(cell, _index)
+
+    def setCadherinConcentrationVec(self, cell, _vec):
+        self._t.repack(self._t.vec.assign(cell_id(cell, "setCadherinConcentrationVec"), list(_vec)))
+
+    def getCadherinConcentrationVec(self, cell):
+        return self._t.vec.get(cell_id(cell, "getCadherinConcentrationVec"))
+
+    def setContactEnergy(self, typeName1, typeName2, energy):
+        """Sets the specificity K of two types (by name), symmetrically."""
+        ids = self._t.sim.type_ids
+        for n in (typeName1, typeName2):
+            if n not in ids:
+                raise ValueError(f"setContactEnergy: unknown cell type {n!r} (types: {', '.join(ids)})")
+        a, b = ids[typeName1], ids[typeName2]
+        self._t.K[a, b] = float(energy)
+        self._t.K[b, a] = float(energy)
+
+    def getContactProductDataAccessorPtr(self):
+        return _Accessor(self._t)
+
+
+class ContactLocalProductData:
+    """CompuCell3D's ContactLocalProductData of one cell: ``jVec`` (a copy; assign to replace)."""
+
+    def __init__(self, term, c):
+        self._t, self._c = term, c
+
+    @property
+    def jVec(self):
+        return self._t.vec.get(self._c)
+
+    @jVec.setter
+    def jVec(self, vec):
+        self._t.repack(self._t.vec.assign(self._c, list(vec)))
+
+
+class _Accessor:
+    def __init__(self, term):
+        self._t = term
+
+    def get(self, extra_attrib_ptr):
+        return ContactLocalProductData(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
+
+
+def get_plugin(sim):
+    for t in getattr(sim, "terms", ()):
+        if isinstance(t, ContactLocalProductTerm):
+            return t.plugin
+    return None
