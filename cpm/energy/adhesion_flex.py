@@ -33,6 +33,9 @@ import numpy as np
 
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+# the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
+# (compose._fingerprint) hashes this module's source, not that one's, so after editing
+# eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
 from cpm.energy.focal_point_plasticity import eval_custom
 from cpm.kernels.jit import hot, term
 from cpm.neighbors import interior, neighbor_at
@@ -165,7 +168,12 @@ class AdhesionFlexTerm(VectorContactTerm):
 class AdhesionFlexPlugin:
     """``self.adhesionFlexPlugin``: CompuCell3D's AdhesionFlexPlugin methods.  Cells are CellG
     views or ids; ``None`` is Medium only where CompuCell3D accepts it (getters give
-    ``ERROR_DENSITY``, setters do nothing).  Densities are stored as float32."""
+    ``ERROR_DENSITY``, setters do nothing).  Densities are stored as float32.
+
+    Where CompuCell3D reads or writes past the end of a cell's vector (undefined behaviour
+    there): ``setAdhesionMoleculeDensity`` by name grows the vector with zeros, and
+    ``getAdhesionMoleculeDensity`` by name reads 0; the by-index and whole-vector methods keep
+    CompuCell3D's checks (ignored write, ``ERROR_DENSITY``, same-size-only assignment)."""
 
     def __init__(self, term: AdhesionFlexTerm):
         self._t = term

@@ -19,6 +19,9 @@ import numpy as np
 
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+# the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
+# (compose._fingerprint) hashes this module's source, not that one's, so after editing
+# eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
 from cpm.energy.focal_point_plasticity import eval_custom
 from cpm.kernels.jit import hot, term
 from cpm.neighbors import interior, neighbor_at
