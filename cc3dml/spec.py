@@ -194,6 +194,64 @@ class SteppableSpec:
     source: Source = field(default_factory=Source)
 
 
+# ---------------------------------------------------------------- chemical fields (DiffusionSolverFE, Chemotaxis)
+BC_PERIODIC, BC_VALUE, BC_DERIVATIVE = "Periodic", "ConstantValue", "ConstantDerivative"
+
+
+@dataclass
+class DiffusionFieldSpec:
+    """One ``<DiffusionField>`` of DiffusionSolverFE (type ids resolved; constants as written,
+    before CompuCell3D's division by the number of sub-steps)."""
+    name: str
+    diffusion_constant: float = 0.0            # <DiffusionConstant> / <GlobalDiffusionConstant>
+    decay_constant: float = 0.0                # <DecayConstant> / <GlobalDecayConstant>
+    diffusion_by_type: dict[int, float] = field(default_factory=dict)   # <DiffusionCoefficient CellType=>
+    decay_by_type: dict[int, float] = field(default_factory=dict)       # <DecayCoefficient CellType=>
+    delta_x: float = 1.0                       # <DeltaX> (only ConstantDerivative ghost values use it)
+    initial_expression: Optional[str] = None   # <InitialConcentrationExpression> (x, y, z), wins over the file
+    concentration_file: Optional[str] = None   # <ConcentrationFileName>, resolved path
+    initial_points: Any = None                 # (int64[n, 3] x y z, float32[n] values) read from that file
+    secretion: dict[int, float] = field(default_factory=dict)           # <Secretion Type=>
+    secretion_on_contact: dict[int, dict[int, float]] = field(default_factory=dict)  # type -> {contact type: c}
+    constant_concentration: dict[int, float] = field(default_factory=dict)  # <ConstantConcentration Type=>
+    uptake: dict[int, tuple[float, float]] = field(default_factory=dict)    # type -> (MaxUptake, RelativeUptakeRate)
+    thresholds: Optional[tuple[float, float]] = None   # <ConcentrationThresholds> (min, max)
+    bc_kinds: tuple[str, ...] = (BC_PERIODIC,) * 6     # min x, max x, min y, max y, min z, max z
+    bc_values: tuple[float, ...] = (0.0,) * 6
+    source: Source = field(default_factory=Source)
+
+
+@dataclass
+class DiffusionSolverFESpec(SteppableSpec):
+    """``<Steppable Type="DiffusionSolverFE">``: the fields it owns and solves, in XML order."""
+    fields: list[DiffusionFieldSpec] = field(default_factory=list)
+
+
+@dataclass
+class ChemotaxisByTypeSpec:
+    """One ``<ChemotaxisByType>`` (CompuCell3D's ChemotaxisData; λ and coefficients are float32 there)."""
+    type_id: int
+    lambda_: float = 0.0
+    saturation: float = 0.0                    # SaturationCoef / SaturationLinearCoef / LogScaledCoef
+    power: float = 0.0                         # PowerCoef
+    formula: str = "SimpleChemotaxisFormula"   # CompuCell3D's formula name
+    allow_between_compartments: bool = True    # False with DisallowChemotaxisBetweenCompartments
+    towards: tuple[int, ...] = ()              # ChemotactTowards / ChemotactAtInterfaceWith type ids
+
+
+@dataclass
+class ChemicalFieldSpec:
+    name: str
+    by_type: dict[int, ChemotaxisByTypeSpec] = field(default_factory=dict)
+    source: Source = field(default_factory=Source)
+
+
+@dataclass
+class ChemotaxisParams:
+    algorithm: str = "merks"                   # merks | regular | reciprocated (<Algorithm>)
+    fields: list[ChemicalFieldSpec] = field(default_factory=list)   # <ChemicalField> in XML order
+
+
 # ---------------------------------------------------------------- the project
 @dataclass
 class ResourceSpec:

@@ -6,7 +6,8 @@
     for mcs in 0 .. Steps-1 (Steps re-read every MCS: set_max_mcs and steering change it):
         break if a stop was requested (→ on_stop() instead of finish())
         run-before-MCS steppables due at mcs (not mcs % frequency)
-        sweep, unless mcs == 0 under 4.7+ semantics (no copies at MCS 0)
+        sweep, unless mcs == 0 under 4.7+ semantics (no copies at MCS 0), then the C++
+            steppables due (PDE solvers; ``Simulation.sweep`` runs them, as Simulator::step)
         due steppables' step(mcs), in registration order (steppable.mcs set first)
         steering: XML changes made through get_xml_element are applied
     finish() of every steppable, same order as start (on_stop() instead when the loop broke
@@ -167,6 +168,7 @@ class Runner:
                     if replay_pending:
                         res.replay = self._replay()
                         replay_pending = False
+                        sim.run_steppers(mcs)          # the C++ steppables (PDE solvers) follow the sweep
                     else:
                         sim.sweep()
                     res.sweeps += 1

@@ -94,6 +94,10 @@ class Simulation:
         for t, v in potts.fluctuation_by_type.items():
             self.temp_by_type[t] = v
 
+        # ---- chemical fields and the PDE solvers owning them (C++ steppables: after each sweep)
+        from cpm.pde import build as build_pde
+        self.fields, self.solvers = build_pde(self)
+
         # ---- terms, in registration (XML) order
         self.terms = []
         for p in model.plugins:
@@ -223,8 +227,20 @@ class Simulation:
 
     # ------------------------------------------------------------------ initializers
     def initialize(self):
+        """CompuCell3D's C++ steppables' start(): the initializers' cells, the PDE solvers'
+        initial concentrations."""
         from cpm.io.initializers import apply_initializers
         apply_initializers(self)
+        for s in self.solvers:
+            s.start()
+
+    def run_steppers(self, mcs: Optional[int] = None) -> None:
+        """The C++ steppables that follow a sweep in CompuCell3D's ``Simulator::step``: every PDE
+        solver whose frequency divides ``mcs`` (default ``self.mcs``).  ``sweep()`` calls it."""
+        mcs = self.mcs if mcs is None else int(mcs)
+        for s in self.solvers:
+            if mcs % s.frequency == 0:
+                s.step(mcs)
 
     # ------------------------------------------------------------------ sweeps
     def sweep(self) -> SweepStats:
@@ -248,6 +264,8 @@ class Simulation:
         self.stats.evaluated += out.evaluated
         self.stats.attempts += out.attempts
         self.stats.boundary_hits += out.boundary_hits
+        if self.solvers:
+            self.run_steppers(self.mcs)
         return out
 
     def sweeps(self, n_mcs: int) -> SweepStats:
@@ -257,7 +275,7 @@ class Simulation:
         ``self.mcs`` at the last MCS swept."""
         if n_mcs <= 0:
             return SweepStats()
-        if n_mcs == 1 or self._trace is not None:
+        if n_mcs == 1 or self._trace is not None or self.solvers:
             out = SweepStats()
             for k in range(n_mcs):
                 if k:
@@ -315,14 +333,36 @@ class Simulation:
     def total_energy(self) -> float:
         return float(sum(self.energy_terms().values()))
 
-    def delta_energy(self, tgt: int, new: int) -> tuple[float, np.ndarray]:
-        """ΔE of copying cell ``new`` onto flat site ``tgt`` (not applied) and per-term shares."""
+    def delta_energy(self, tgt: int, new: int, src: Optional[int] = None) -> tuple[float, np.ndarray]:
+        """ΔE of copying cell ``new`` onto flat site ``tgt`` (not applied) and per-term shares.
+
+        ``src``: the source pixel (flat index), which terms such as Chemotaxis read; by default
+        the first copy neighbour of ``tgt`` (CompuCell3D's order) that ``new`` owns."""
         old = int(self.lattice.field[tgt])
+        if src is None:
+            src = self._source_for(int(tgt), int(new))
         out = np.zeros_like(self.term_out)
         for t in self._before_sweep:          # parameters may have changed since the last sweep
             t.before_sweep(self)
-        dE, T, P = self.K.evaluate(np.int64(tgt), np.int32(new), np.int32(old), self.S, self.TP, self.A, out)
+        dE, T, P = self.K.evaluate(np.int64(tgt), np.int64(src), np.int32(new), np.int32(old), self.S, self.TP,
+                                   self.A, out)
         return dE, out[: len(self.term_kernels)]
+
+    def _source_for(self, tgt: int, new: int) -> int:
+        """A source pixel for ``delta_energy``: the first copy neighbour of ``tgt`` owned by ``new``
+        (-1 when none is; only terms declared with ``source`` read it)."""
+        if not any(tk.source for tk in self.term_kernels):
+            return -1
+        from cpm.neighbors import neighbor_index
+        lat = self.lattice
+        x, y, z = (int(v) for v in lat.coords(tgt))
+        per = lat.periodic_arr
+        for dx, dy, dz in self.copy_offsets:
+            q = int(neighbor_index(x, y, z, dx, dy, dz, *lat.dims, per[0], per[1], per[2]))
+            if q >= 0 and int(lat.field[q]) == new:
+                return q
+        raise ValueError(f"delta_energy: no copy neighbour of site {tgt} belongs to cell {new}; the energy "
+                         f"of a source-dependent term (Chemotaxis) needs one: pass src=")
 
     def com(self, cell_id: int) -> tuple[float, float, float]:
         ci, cf = self.cells.ci, self.cells.cf

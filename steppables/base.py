@@ -463,8 +463,13 @@ class SteppableBasePy(SteppablePy):
         pass
 
     # ------------------------------------------------------------------ fields cpm does not have
-    field = not_supported_property("field", "chemical and extra fields are")
-    raw_field = not_supported_property("raw_field", "chemical and extra fields are")
+    @property
+    def field(self):
+        """The chemical fields by name (``self.field.FGF``: a numpy view, see steppables.chemfields)."""
+        from .chemfields import FieldFetcher
+        return FieldFetcher(self._need_session("field"))
+
+    raw_field = field
     sbml = not_supported_property("sbml", "SBML models are")
     specs = not_supported_property("specs", "core specifications built in Python are")
 

@@ -51,7 +51,14 @@ def areCellsDifferent(cell1, cell2):
 
 
 def getConcentrationFieldNames(sim=None):
-    return []
+    """Names of the chemical fields (sorted, as CompuCell3D's map)."""
+    return sorted(_session().sim.fields.names)
+
+
+def getConcentrationField(sim, name):
+    """The chemical field ``name`` as a numpy float32 view [x, y, z] (None if there is none)."""
+    from .chemfields import concentration_field
+    return concentration_field(_session(), str(name))
 
 
 class Coordinates3DDouble:

@@ -27,6 +27,8 @@ MODULES: tuple[str, ...] = (
     "connectivity",
     "external_potential",
     "focal_point_plasticity",
+    "diffusion_solver_fe",
+    "chemotaxis",
     "adhesion_flex",
     "contact_local_product",
     "contact_multi_cad",

@@ -75,6 +75,11 @@ def _external_potential(p, sim):
     return ExternalPotentialTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.periodic_arr)
 
 
+def _chemotaxis(p, sim):
+    from cpm.energy.chemotaxis import ChemotaxisTerm
+    return ChemotaxisTerm(p.params, sim)
+
+
 def _focal_point_plasticity(p, sim):
     from cpm.energy.focal_point_plasticity import FocalPointPlasticityTerm
     return FocalPointPlasticityTerm(p.params, sim, column=p.xml_name or "FocalPointPlasticity")
@@ -92,6 +97,7 @@ TERMS = {
     "Connectivity": _connectivity,
     "ConnectivityGlobal": _connectivity_global,
     "ExternalPotential": _external_potential,
+    "Chemotaxis": _chemotaxis,
     "AdhesionFlex": _adhesion_flex,
     "ContactLocalProduct": _contact_local_product,
     "ContactMultiCad": _contact_multi_cad,

@@ -140,7 +140,7 @@ def replay(sim, trace: Trace, energy_tol: dict[str, float] | None = None,
         new = int(field_[src])
         old = int(field_[tgt])
         S, TP = sim.S, sim.TP
-        dE, T, P = K.evaluate(np.int64(tgt), np.int32(new), np.int32(old), S, TP, A, out)
+        dE, T, P = K.evaluate(np.int64(tgt), np.int64(src), np.int32(new), np.int32(old), S, TP, A, out)
         problems = []
         if missing_cols:
             dE += float(sum(row[c] for c in missing_cols))

@@ -55,6 +55,8 @@ class TermKernel:
     constraint  optional njit ``f(idx, new, old, S, P) -> float``: 0.0 allows the copy,
                 anything else vetoes it (ConnectivityGlobal); such a term's ``delta``
                 is not summed into ΔE (``in_sum`` False)
+    source      True when ``delta`` takes the source pixel: ``f(idx, x, y, z, src, new, old, S, P)``
+                (Chemotaxis reads the concentration at CompuCell3D's flip neighbour)
     gate        optional index into ``params`` of an int64[1] array: while it holds 0 the
                 kernel skips the term's ``delta`` (its share is exactly 0) without calling
                 it; the owner keeps it current in ``before_sweep`` (a declared term whose
@@ -77,10 +79,11 @@ class TermKernel:
     total: Optional[Callable] = None
     owner: Any = None            # the Python-side term object (for refresh / plugin API)
     in_sum: bool = True          # False for pure constraints: no ΔE column of their own
+    source: bool = False         # delta takes the source pixel after z
 
     @property
     def key(self) -> str:
-        return f"{self.module}.{self.delta}|{self.after}|{self.constraint}|{self.gate}"
+        return f"{self.module}.{self.delta}|{self.after}|{self.constraint}|{self.gate}|{self.source}"
 
 
 @dataclass(frozen=True)
@@ -154,12 +157,13 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
     lines.append("")
 
     # delta_energy: terms summed in registration order
-    body = ["def delta_energy(idx, x, y, z, new, old, S, TP, out):", "    e = 0.0"]
+    body = ["def delta_energy(idx, x, y, z, src, new, old, S, TP, out):", "    e = 0.0"]
     for i, t in enumerate(terms):
         if not t.in_sum:
             body.append(f"    out[{i}] = 0.0")
             continue
-        call = f"term{i}_delta(idx, x, y, z, new, old, {state_view(t.module)}, TP[{i}])"
+        src = "src, " if t.source else ""
+        call = f"term{i}_delta(idx, x, y, z, {src}new, old, {state_view(t.module)}, TP[{i}])"
         if t.gate is not None:
             body += [f"    if TP[{i}][{t.gate}][0] != 0:", f"        d{i} = {call}",
                      "    else:", f"        d{i} = 0.0"]
@@ -305,8 +309,8 @@ def rebuild_boundary(S):
     _rebuild_boundary(_detach_S(S))
 
 @_jit
-def evaluate(tgt, new, old, S, TP, A, out):
-    return _evaluate(tgt, new, old, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(out))
+def evaluate(tgt, src, new, old, S, TP, A, out):
+    return _evaluate(tgt, src, new, old, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(out))
 
 @_jit
 def constraint_value(tgt, new, old, S, TP):

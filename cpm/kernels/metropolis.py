@@ -4,8 +4,9 @@ This file is a *template*: it is valid Python that is never jitted where it stan
 ``compose.py`` copies its source into a generated module next to the glue it
 generates for one set of declared terms, which defines:
 
-- ``delta_energy(idx, x, y, z, new, old, S, TP, out)`` → ΔE summed over exactly the
-  declared terms in registration order, each term's share written to ``out[i]``;
+- ``delta_energy(idx, x, y, z, src, new, old, S, TP, out)`` → ΔE summed over exactly the
+  declared terms in registration order, each term's share written to ``out[i]`` (``src`` is
+  the source pixel, CompuCell3D's flip neighbour: only terms declared with ``source`` read it);
 - ``constraint_energy(idx, new, old, S, TP)`` → 0.0, or the non-zero value of a hard
   constraint (ConnectivityGlobal) that vetoes a copy that would otherwise be accepted;
   ``HAS_CONSTRAINT`` says whether any is declared;
@@ -115,19 +116,19 @@ def copy_target(x, y, z, k, S):
     return tx + nx * (ty + ny * tz), tx, ty, tz
 
 
-def evaluate_at(tgt, x, y, z, new, old, S, TP, A, out):
-    """ΔE, T and P of copying ``new`` onto ``tgt`` = (x, y, z) (currently ``old``)."""
-    dE = delta_energy(tgt, x, y, z, new, old, S, TP, out)
+def evaluate_at(tgt, x, y, z, src, new, old, S, TP, A, out):
+    """ΔE, T and P of copying ``new`` (from site ``src``) onto ``tgt`` = (x, y, z) (currently ``old``)."""
+    dE = delta_energy(tgt, x, y, z, src, new, old, S, TP, out)
     T = effective_temperature(new, old, S[3], S[4], A)
     return dE, T, acceptance(dE, T, A)
 
 
-def _evaluate(tgt, new, old, S, TP, A, out):
+def _evaluate(tgt, src, new, old, S, TP, A, out):
     """``evaluate_at`` for a flat index (Python callers: replay, tests)."""
     dims = S[1]
     nx = dims[0]
     ny = dims[1]
-    return evaluate_at(tgt, tgt % nx, (tgt // nx) % ny, tgt // (nx * ny), new, old, S, TP, A, out)
+    return evaluate_at(tgt, tgt % nx, (tgt // nx) % ny, tgt // (nx * ny), src, new, old, S, TP, A, out)
 
 
 def _sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
@@ -171,7 +172,7 @@ def _sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
             continue
         if old != 0 and frozen[ci[old, TYPE]] != 0:
             continue
-        dE, T, P = evaluate_at(tgt, tx, ty, tz, new, old, S, TP, A, out)
+        dE, T, P = evaluate_at(tgt, tx, ty, tz, src, new, old, S, TP, A, out)
         stats[1] += 1
         ok = P >= 1.0
         if not ok:
@@ -248,7 +249,7 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
         z = src // nxy
         tgt, tx, ty, tz = copy_target(x, y, z, k, S)
         old = field[tgt]
-        dE, T, P = evaluate_at(tgt, tx, ty, tz, new, old, S, TP, A, out)
+        dE, T, P = evaluate_at(tgt, tx, ty, tz, src, new, old, S, TP, A, out)
         stats[1] += 1
         ok = P >= 1.0
         if not ok:

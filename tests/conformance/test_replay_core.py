@@ -1,10 +1,15 @@
-"""Trace replay of CompuCell3D's recorded runs for the core terms (Volume, Surface, Contact).
+"""Trace replay of CompuCell3D's recorded runs for the core terms (Volume, Surface, Contact)
+and Chemotaxis.
 
 Every recorded attempt's per-term ΔE and acceptance probability is recomputed while
 following CompuCell3D's accepted copies (CompuCell3D's own TestRun tolerances:
-3e-4 absolute per term, 1e-4 for the probability).  Scenes with Chemotaxis (not
-implemented yet) are loaded with ``allow_not_implemented``; its recorded ΔE is added
-to ours for the probability check, and every other column must match.
+3e-4 absolute per term, 1e-4 for the probability).  The chemotaxis scenes (fields from
+DiffusionSolverFE: a concentration file, secretion, diffusion) are checked column by
+column at 1e-6: the CSV rounds to 6 decimals (≤ 5e-7) and the Chemotaxis ΔE is computed in
+float32 operation by operation as CompuCell3D does (in double, the saturation formula with
+λ = 2e6 of amoebae_2D_secretion would differ by up to ~0.1).  Like CompuCell3D's own TestRun
+(Steps 1), the replay follows all rows as one sweep; tests/conformance/test_chemotaxis_replay.py
+regenerates the traces MCS by MCS, with the solver running between the sweeps.
 """
 import json
 import shutil
@@ -60,9 +65,22 @@ def test_cpm_run_stops_at_the_first_disagreement(tmp_path):
     assert "Traceback" not in p.stderr
 
 
-@pytest.mark.parametrize("name", ["amoebae_2D_test_run", "bacterium_macrophage_periodic_test_run",
-                                  "bacterium_macrophage_test_run"])
-def test_replay_contact_volume_surface_columns(name):
-    res = replay_scene(name, expect_missing=["Chemotaxis"])
-    for term in ("Contact", "Volume", "Surface"):
-        assert res.max_abs_err[term] <= 1e-5      # the CSV's 6 decimals
+CHEMOTAXIS_SCENES = {"amoebae_2D_test_run": 1105, "amoebae_2D_secretion_test_run": 952,
+                     "bacterium_macrophage_periodic_test_run": 2313, "bacterium_macrophage_test_run": 164,
+                     "chemotaxis_by_cell_id_test_run": 1588}
+
+
+@pytest.mark.parametrize("name", sorted(CHEMOTAXIS_SCENES))
+def test_replay_chemotaxis_scenes_every_column(name):
+    res = replay_scene(name)
+    assert res.checked == CHEMOTAXIS_SCENES[name]
+    assert not res.extra_terms
+    for term in ("Contact", "Volume", "Surface", "Chemotaxis"):
+        assert res.max_abs_err[term] <= 1e-6      # the CSV's 6 decimals
+
+
+def test_cpm_run_passes_a_chemotaxis_testrun(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "cpm.cli", "run", str(scene("amoebae_2D_secretion_test_run")), "--out",
+                        str(tmp_path), "--quiet"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "TestRun passed: 952 recorded attempts agree with CompuCell3D" in p.stdout

@@ -24,7 +24,7 @@ def two_cells(by_type, function="Min", temperature=3.0):
 def T_of(sim, tgt_xyz, new):
     tgt = int(sim.lattice.index(*tgt_xyz))
     old = int(sim.lattice.field[tgt])
-    _, T, _ = sim.K.evaluate(tgt, new, old, sim.S, sim.TP, sim.A, sim.term_out)
+    _, T, _ = sim.K.evaluate(tgt, -1, new, old, sim.S, sim.TP, sim.A, sim.term_out)
     return T
 
 

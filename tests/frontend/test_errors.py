@@ -111,6 +111,6 @@ def test_allow_not_implemented_returns_partial_spec():
 
 def test_model_errors_pickle():
     import pickle
-    e = errors(model_xml(body='<Plugin Name="Volum"/><Plugin Name="Chemotaxis"/>'))
+    e = errors(model_xml(body='<Plugin Name="Volum"/><Plugin Name="Plasticity"/>'))
     e2 = pickle.loads(pickle.dumps(e))
-    assert e2.messages() == e.messages() and e2.not_implemented == ["Chemotaxis"] and str(e2) == str(e)
+    assert e2.messages() == e.messages() and e2.not_implemented == ["Plasticity"] and str(e2) == str(e)

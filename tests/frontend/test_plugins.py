@@ -269,20 +269,21 @@ def test_unknown_plugin_with_suggestion():
 
 
 def test_not_implemented_plugin_is_reported_as_such():
-    e = errors(model_xml(body='<Plugin Name="OrientedContact"/><Plugin Name="Chemotaxis"/>'))
+    e = errors(model_xml(body='<Plugin Name="OrientedContact"/><Plugin Name="Plasticity"/>'))
     assert e.only_not_implemented
-    assert e.not_implemented == ["OrientedContact", "Chemotaxis"]
+    assert e.not_implemented == ["OrientedContact", "Plasticity"]
     assert e.messages()[0] == ("model.xml:10: /CompuCell3D/Plugin[@Name='OrientedContact']: plugin "
                                "OrientedContact is a CompuCell3D plugin that is not implemented yet")
     # mixed with a real error: still both reported, but not "only not implemented"
-    e = errors(model_xml(body='<Plugin Name="Chemotaxis"/><Plugin Name="Volum"/>'))
+    e = errors(model_xml(body='<Plugin Name="Plasticity"/><Plugin Name="Volum"/>'))
     assert not e.only_not_implemented and len(e.real_errors) == 1 and e.spec is None
 
 
 def test_not_implemented_steppable():
-    e = errors(model_xml(body='<Steppable Type="DiffusionSolverFE"><DiffusionField/></Steppable>'))
-    assert e.not_implemented == ["DiffusionSolverFE"]
-    assert "steppable DiffusionSolverFE is a CompuCell3D steppable that is not implemented yet" in e.messages()[0]
+    e = errors(model_xml(body='<Steppable Type="FlexibleDiffusionSolverFE"><DiffusionField/></Steppable>'))
+    assert e.not_implemented == ["FlexibleDiffusionSolverFE"]
+    assert ("steppable FlexibleDiffusionSolverFE is a CompuCell3D steppable that is not implemented yet"
+            in e.messages()[0])
     assert "unknown steppable 'PIFInitialiser' (hint: did you mean 'PIFInitializer'?)" in one_error(
         model_xml(body='<Steppable Type="PIFInitialiser"/>'))
     assert 'Volume is a plugin, not a steppable (hint: write <Plugin Name="Volume">)' in one_error(

@@ -55,10 +55,12 @@ def test_helpers():
             # 24x24 lattice: the unconditional vector wraps on every axis, whatever the boundaries
             assert list(self.unconditional_invariant_distance_vector([1, 1, 0], [23, 2, 0])) == [-2.0, 1.0, 0.0]
             assert self.parameter_scan_main_output_folder() is None
-            for attr in ("field", "raw_field", "sbml"):
+            for attr in ("sbml",):
                 with pytest.raises(NotImplementedError, match="not supported yet"):
                     getattr(self, attr)
-            assert not hasattr(self, "field")
+            with pytest.raises(KeyError, match="The requested field FGF does not exist"):
+                self.field.FGF                      # the scene declares no chemical field
+            assert self.field.cell_field is self.cell_field
             with pytest.raises(NotImplementedError, match="hexagonal lattices is not supported yet"):
                 self.hex2Cartesian(None)
             self.done = True

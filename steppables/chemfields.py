@@ -1,0 +1,40 @@
+"""``self.field`` / ``self.raw_field``: the chemical fields as CompuCell3D's Python layer shows them.
+
+``self.field.FGF`` is the field a PDE solver of the model (DiffusionSolverFE) declared: a
+numpy float32 view (shape (nx, ny, nz), ``[x, y, z]``, slices included) of the engine's
+array, so ``self.field.FGF[x, :, :] = x`` changes what the next copy attempt's Chemotaxis
+reads and what the solver diffuses; no copy is ever made.  ``self.field.cell_field`` is the
+cell field.  An unknown name raises KeyError, as CompuCell3D.  ``CompuCell.getConcentrationField
+(simulator, "FGF")`` returns the same view (None for an unknown name).
+"""
+from __future__ import annotations
+
+
+class FieldFetcher:
+    def __init__(self, session):
+        self.__dict__["_session"] = session
+
+    def __getattr__(self, item):
+        if item.startswith("__"):
+            raise AttributeError(item)
+        session = self.__dict__["_session"]
+        if item.lower() in ("cell_field", "cellfield"):
+            return session.cell_field
+        fields = session.sim.fields
+        if item in fields:
+            return fields.view(item)
+        raise KeyError(f" The requested field {item} does not exist"
+                       + (f" (fields: {', '.join(fields.names)})" if len(fields) else
+                          " (the model declares no chemical field: add a DiffusionSolverFE steppable)"))
+
+    def __setattr__(self, key, value):
+        raise AttributeError(f"self.field.{key} cannot be replaced; write into it, e.g. self.field.{key}[:, :, :] = 0")
+
+    def __dir__(self):
+        return list(self.__dict__["_session"].sim.fields.names)
+
+
+def concentration_field(session, name):
+    """CompuCell3D's ``CompuCell.getConcentrationField``: the field's view, or None."""
+    fields = session.sim.fields
+    return fields.view(name) if name in fields else None
