@@ -805,14 +805,6 @@ _PLUGIN_ATTRS = tuple(a for names in PLUGIN_ATTRIBUTES.values() for a in names)
 
 # CompuCell3D steppable methods this engine does not provide yet: each raises NotImplementedError
 _NOT_SUPPORTED = {
-    "create_scalar_field_py": "extra visualisation fields", "createScalarFieldPy": "extra visualisation fields",
-    "create_scalar_field_cell_level_py": "extra visualisation fields",
-    "createScalarFieldCellLevelPy": "extra visualisation fields",
-    "create_vector_field_py": "extra visualisation fields", "createVectorFieldPy": "extra visualisation fields",
-    "create_vector_field_cell_level_py": "extra visualisation fields",
-    "createVectorFieldCellLevelPy": "extra visualisation fields",
-    "create_shared_scalar_numpy_field": "extra visualisation fields",
-    "create_shared_vector_numpy_field": "extra visualisation fields",
     "track_cell_level_scalar_attribute": "attribute tracking fields",
     "track_cell_level_vector_attribute": "attribute tracking fields",
     "histogram_scalar_attribute": "attribute histograms",
@@ -860,6 +852,13 @@ def _unsupported(method, feature):
 for _m, _feat in _NOT_SUPPORTED.items():
     setattr(SteppableBasePy, _m, _unsupported(_m, _feat))
 del _m, _feat
+
+# extra visualisation fields (steppables/extra_fields.py)
+from .extra_fields import ExtraFieldMethods  # noqa: E402
+for _m, _f in vars(ExtraFieldMethods).items():
+    if _m.startswith("create"):
+        setattr(SteppableBasePy, _m, _f)
+del _m, _f
 
 
 class RunBeforeMCSSteppableBasePy(SteppableBasePy):

@@ -77,7 +77,7 @@ class SimType(Enum):
 
 ServiceSteppableBasePy = not_supported_class("ServiceSteppableBasePy", "service-mode steppables")
 CC3DServiceSteppableBasePy = not_supported_class("CC3DServiceSteppableBasePy", "service-mode steppables")
-ExtraFieldAdapter = not_supported_class("ExtraFieldAdapter", "extra visualisation fields")
+from .extra_fields import ExtraFieldAdapter  # noqa: E402  (extra visualisation fields)
 FieldFetcher = not_supported_class("FieldFetcher", "chemical and extra fields (self.field)")
 GlobalSBMLFetcher = not_supported_class("GlobalSBMLFetcher", "SBML models")
 SBMLSolverHelper = not_supported_class("SBMLSolverHelper", "SBML models")

@@ -82,8 +82,6 @@ def test_not_supported_api_names_the_feature():
     def body(s):
         with pytest.raises(NotImplementedError, match="chemical fields"):
             s.get_field_secretor("FGF")
-        with pytest.raises(NotImplementedError, match="extra visualisation fields"):
-            s.create_scalar_field_py("f")
         with pytest.raises(NotImplementedError, match="simulator.getBoundaryStrategy"):
             s.simulator.getBoundaryStrategy()
     in_start(body)
