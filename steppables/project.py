@@ -110,6 +110,8 @@ def exec_project(cc3d_path):
     with open(script) as f:
         source = f.read()
     code = compile(source, script, "exec")
+    # CompuCell3D's launcher exports its Python module folder; old scripts append it to sys.path
+    os.environ.setdefault("PYTHON_MODULE_PATH", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     with project_imports(project.folder, os.path.dirname(script)):
         exec(code, script_namespace(script))
     return project
