@@ -23,6 +23,10 @@ class FieldFetcher:
         fields = session.sim.fields
         if item in fields:
             return fields.view(item)
+        from .extra_fields import lookup
+        extra = lookup(item)                   # create_scalar_field_py & co.
+        if extra is not None:
+            return extra
         raise KeyError(f" The requested field {item} does not exist"
                        + (f" (fields: {', '.join(fields.names)})" if len(fields) else
                           " (the model declares no chemical field: add a DiffusionSolverFE steppable)"))
@@ -31,7 +35,8 @@ class FieldFetcher:
         raise AttributeError(f"self.field.{key} cannot be replaced; write into it, e.g. self.field.{key}[:, :, :] = 0")
 
     def __dir__(self):
-        return list(self.__dict__["_session"].sim.fields.names)
+        from .extra_fields import names
+        return list(self.__dict__["_session"].sim.fields.names) + names()
 
 
 def concentration_field(session, name):

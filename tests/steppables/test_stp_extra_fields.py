@@ -74,3 +74,19 @@ def test_field_created_in_init_binds_when_the_run_starts():
     assert st.f.field_ref is None
     run_steppables(small_sim(), [st], steps=3)
     assert st.f.get_ref().shape == (24, 24, 1) and st.f[0, 0, 0] == 3.0
+
+
+def test_extra_fields_are_reachable_as_self_field():
+    def body(s):
+        f = s.create_scalar_field_py("heat")
+        c = s.create_scalar_field_cell_level_py("tag")
+        assert s.field.heat is f.get_ref()
+        s.field.heat[1, 2, 0] = 4.0
+        assert f[1, 2, 0] == 4.0
+        assert s.field.tag is c.get_ref()
+        assert "heat" in dir(s.field)
+        with pytest.raises(KeyError, match="nothere"):
+            s.field.nothere
+        p = s.create_shared_scalar_numpy_field("padded", padding=1)
+        assert s.field.padded.shape == (24, 24, 1) and p.get_ref().shape == (26, 26, 3)
+    in_start(body)
