@@ -351,13 +351,29 @@ def check_params_layout(terms) -> None:
     _detach_expr(tuple(t.params for t in terms), "TP")
 
 
+def _jit_deps(module: str, seen: set) -> None:
+    """Add ``module`` and, transitively, every cpm module whose jitted functions it holds
+    (a term calling another module's helper, e.g. FPP's ``eval_custom``): the kernel cache
+    key must change when any code the kernel can call changes."""
+    if module in seen:
+        return
+    seen.add(module)
+    mod = importlib.import_module(module)
+    for v in list(vars(mod).values()):
+        py = getattr(v, "py_func", None)               # numba dispatchers
+        m = getattr(py, "__module__", None)
+        if isinstance(m, str) and m.startswith("cpm.") and m != module:
+            _jit_deps(m, seen)
+
+
 def _fingerprint(terms: list[TermKernel]) -> str:
     h = hashlib.sha256()
     h.update(os.environ.get("CPM_INLINE", "").encode())
     h.update(os.environ.get("CPM_INLINE_TERMS", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
             "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose", "cpm.kernels.rawarray"}
-    deps |= {t.module for t in terms}
+    for t in terms:
+        _jit_deps(t.module, deps)
     for d in sorted(deps):
         h.update(d.encode())
         h.update(_module_source(d).encode())
