@@ -19,7 +19,9 @@ modified XML through the front end and applies what changed in each dirty module
   the stateless terms (Volume, Surface, Contact, ExternalPotential) are rebuilt from
   it when their compiled functions stay the same (a mode change would need a new
   kernel: NotImplementedError).  Other plugins: NotImplementedError if they changed.
-* ``Steppable`` (initializers) and ``Metadata``: nothing to do after start.
+* ``Steppable``: DiffusionSolverFE takes the new diffusion/decay constants, secretion and
+  boundary conditions of its fields (the same fields: none can be added or renamed, as in
+  CompuCell3D); initializers: nothing to do after start.  ``Metadata``: nothing.
 """
 from __future__ import annotations
 
@@ -178,7 +180,9 @@ class Steering:
                 self._potts(old.potts, new.potts)
             elif el.tag == "Plugin":
                 self._plugin(el.get("Name"), old, new)
-            # Steppable (initializers ran at start) and Metadata: nothing to re-apply
+            elif el.tag == "Steppable":
+                self._steppable(el.get("Type"), new)
+            # initializers (ran at start) and Metadata: nothing to re-apply
         new.initializers = old.initializers            # already applied; keep the originals
         sim.model = new
         loc.reset()
@@ -203,6 +207,16 @@ class Steering:
             sim.n_attempts = int(sim.lattice.n_sites * new.flip2dim_ratio)
         if new.steps != old.steps and self.session.runner is not None:
             self.session.runner.set_max_mcs(new.steps)
+
+    # ---------------------------------------------------------------- steppables
+    def _steppable(self, typ, new_model):
+        """PDE solvers take their new constants, secretion and boundaries (CompuCell3D's update());
+        initializers ran at start: nothing to do."""
+        sim = self.session.sim
+        for solver in getattr(sim, "solvers", ()):
+            if solver.name == typ:
+                spec = next(s for s in new_model.steppables if getattr(s, "type", None) == typ)
+                solver.steer(spec)
 
     # ---------------------------------------------------------------- plugins
     def _plugin(self, xml_name, old_model, new_model):

@@ -424,6 +424,19 @@ class DiffusionSolverFE:
         self.potts_off = np.ascontiguousarray(off)
         self.steps = 0                       # step() calls so far
 
+    def steer(self, spec):
+        """Steering (CompuCell3D's ``update``): new constants, secretion and boundary conditions for
+        the same fields, re-scaled; the concentrations stay."""
+        old = [f.name for f in self.fields]
+        new = [fs.name for fs in spec.fields]
+        if new != old:
+            raise NotImplementedError(f"steering DiffusionSolverFE: the fields changed ({old} -> {new}); adding, "
+                                      f"removing or renaming fields while running is not supported (nor is it in "
+                                      f"CompuCell3D)")
+        self.spec = spec
+        self.frequency = max(int(spec.frequency), 1)
+        self.fields = [_Field(fs, self.sim.n_types, self.stable) for fs in spec.fields]
+
     def row(self, f: _Field) -> np.ndarray:
         return self.sim.fields.storage[self.sim.fields.index[f.name]]
 
