@@ -471,7 +471,12 @@ class SteppableBasePy(SteppablePy):
 
     raw_field = field
     sbml = not_supported_property("sbml", "SBML models are")
-    specs = not_supported_property("specs", "core specifications built in Python are")
+
+    @property
+    def specs(self):
+        """The registered ``cc3d.core.PyCoreSpecs`` specs by name (``self.specs.volume``; None when absent)."""
+        from .corespecs import CoreSpecsAccessor
+        return CoreSpecsAccessor()
 
     # ------------------------------------------------------------------ trackers and plugins
     def get_cell_neighbor_data_list(self, cell):

@@ -15,6 +15,8 @@ CompuCell3D installation.  :func:`aliases` installs:
 ``cc3d.core.iterators``           :mod:`steppables.iterators`
 ``cc3d.core.XMLUtils``            ``ElementCC3D`` (:mod:`cc3dml.xmlutils`), ``dictionaryToMapStrStr``
 ``cc3d.core.XMLDomUtils``         :mod:`steppables.xmlsteer`
+``cc3d.core.PyCoreSpecs``         :mod:`steppables.corespecs` (core specs built in Python)
+``cc3d.core.CoreSpecsRegistry``   its registry and ``self.specs`` accessor
 ``cc3d.core.enums``               field-type constants
 ``cc3d.cpp``                      package
 ``cc3d.cpp.CompuCell``            :mod:`steppables.compucell`
@@ -54,7 +56,7 @@ def _package(name, doc):
 
 def build_modules() -> dict:
     from cc3dml import xmlutils as _xu
-    from . import base, caller, compucell, compucellsetup, iterators, project, pysteppables, xmlsteer
+    from . import base, caller, compucell, compucellsetup, corespecs, iterators, project, pysteppables, xmlsteer
 
     cc3d = _package("cc3d", "cpm's CompuCell3D compatibility layer (installed only while a project runs)")
     cc3d.__version__ = CC3D_VERSION
@@ -76,6 +78,10 @@ def build_modules() -> dict:
               "SHARED_SCALAR_NUMPY_FIELD", "SHARED_VECTOR_NUMPY_FIELD"):
         setattr(enums, n, getattr(pysteppables, n))
 
+    specs_registry = types.ModuleType("cc3d.core.CoreSpecsRegistry", "cpm: the core specs registry")
+    for n in ("CoreSpecsRegistry", "XML2ObjConverterAdapter", "CoreSpecsAccessor"):
+        setattr(specs_registry, n, getattr(corespecs, n))
+
     mods = {
         "cc3d": cc3d,
         "cc3d.CompuCellSetup": compucellsetup,
@@ -88,6 +94,8 @@ def build_modules() -> dict:
         "cc3d.core.XMLUtils": xml_utils,
         "cc3d.core.XMLDomUtils": xmlsteer,
         "cc3d.core.enums": enums,
+        "cc3d.core.PyCoreSpecs": corespecs,
+        "cc3d.core.CoreSpecsRegistry": specs_registry,
         "cc3d.cpp": cpp,
         "cc3d.cpp.CompuCell": compucell,
     }

@@ -1,8 +1,9 @@
 """``cc3d.CompuCellSetup`` for this engine (installed under that name only while a
 project runs; see :mod:`steppables.compat`).
 
-A project's main script calls ``setSimulationXMLDescription(root)`` (optional when the
-project has an XMLScript: Python-built XML wins), ``register_steppable(steppable=...)``
+A project's main script calls ``setSimulationXMLDescription(root)`` or
+``register_specs(*specs)`` (optional when the project has an XMLScript: Python-built XML
+wins), ``register_steppable(steppable=...)``
 and ``run()``.  :func:`run` builds the engine ``Simulation`` from the model with the
 run options (sampler, seed, CompuCell3D version, steps, output folder: from ``cpm
 run`` / ``cpm exec`` / CC3DCaller), gives every steppable its ``core_init``, runs
@@ -113,6 +114,8 @@ class PersistentGlobals:
         self.warned = set()
         self.run_called = False
         self.model_only = False                 # load_project_model: stop in run() with the model
+        from .corespecs import CoreSpecsRegistry
+        self.core_specs_registry = CoreSpecsRegistry()   # register_specs (cc3d.core.PyCoreSpecs)
 
     def set_output_dir(self, output_dir) -> None:
         self._output_dir = None if output_dir is None else str(output_dir)
@@ -236,8 +239,10 @@ def mainLoop(*args, **kwds):
 
 
 def register_specs(*specs):
-    raise NotImplementedError("CompuCellSetup.register_specs (core specifications built in Python) is not "
-                              "supported yet; build the XML with ElementCC3D")
+    """Register ``cc3d.core.PyCoreSpecs`` specs: run() builds the model XML from them, in
+    registration order (see :mod:`steppables.corespecs`)."""
+    from .corespecs import _register
+    _register(persistent_globals.core_specs_registry, specs)
 
 
 def run_cc3d_project(cc3d_sim_fname):
@@ -257,13 +262,14 @@ def _load_model(pg, opts):
             if load_project(path).xml_script is None:
                 raise RuntimeError("No CC3D core specification available: the project has no XMLScript and its "
                                    "Python script did not call CompuCellSetup.setSimulationXMLDescription(root) "
-                                   "before CompuCellSetup.run()")
+                                   "or CompuCellSetup.register_specs(...) before CompuCellSetup.run()")
         return load_model(path, opts.cc3d_version, xml=xml)
     if xml is None:
         if path is not None and str(path).lower().endswith(".xml"):
             return load_model(path, opts.cc3d_version)
         raise RuntimeError("No CC3D core specification available: call "
-                           "CompuCellSetup.setSimulationXMLDescription(root) before CompuCellSetup.run()")
+                           "CompuCellSetup.setSimulationXMLDescription(root) or CompuCellSetup.register_specs(...) "
+                           "before CompuCellSetup.run()")
     base = os.path.dirname(os.path.abspath(path)) if path else os.getcwd()
     if isinstance(xml, (str, bytes)):
         return parse_xml_string(xml, base, cc3d_version=opts.cc3d_version)

@@ -163,9 +163,14 @@ class Steering:
         if loc is None:
             return
         dirty = loc.dirty_modules()
-        if not dirty:
-            loc.reset()
-            return
+        if dirty:
+            self.apply_modules(dirty)
+        loc.reset()
+
+    def apply_modules(self, dirty):
+        """Re-read the model XML and apply what changed in these module elements (also used by
+        the PyCoreSpecs ``spec.steer()``, which replaces its module element first)."""
+        loc = self.session.xml_id_locator
         sim = self.session.sim
         from cc3dml.parse import parse_element
         old = sim.model
@@ -185,7 +190,6 @@ class Steering:
             # initializers (ran at start) and Metadata: nothing to re-apply
         new.initializers = old.initializers            # already applied; keep the originals
         sim.model = new
-        loc.reset()
 
     # ---------------------------------------------------------------- Potts
     def _potts(self, old, new):

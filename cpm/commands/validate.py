@@ -35,6 +35,11 @@ def main(args) -> int:
     except FileNotFoundError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
+    except Exception as e:          # the project's Python script raised (e.g. a bad PyCoreSpecs value)
+        from steppables.project import user_traceback
+        print(f"error: {args.model}: the project's Python script raised {type(e).__name__}", file=sys.stderr)
+        print(user_traceback(e), file=sys.stderr, end="")
+        return 1
     for w in model.warnings:
         print(f"warning: {w}", file=sys.stderr)
     p = model.potts
