@@ -873,7 +873,7 @@ class RunBeforeMCSSteppableBasePy(SteppableBasePy):
 
 
 class SecretionBasePy(SteppableBasePy):
-    """Runs before each MCS; chemical fields are not supported yet, so it can only do cell work."""
+    """Runs before each MCS (``self.field`` works; the field secretor, get_field_secretor, is not supported yet)."""
 
     def __init__(self, frequency=1):
         SteppableBasePy.__init__(self, frequency)
