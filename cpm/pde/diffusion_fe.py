@@ -303,8 +303,8 @@ def secrete_on_contact(c, field, ci, has_row, has, val, off, per, nx, ny, nz):
                         c[p] = cur + val[t, u]
 
 
-@njit(**OPT)
-def fill_expression(c, code, consts, stack, nx, ny, nz):
+@njit(nogil=True, error_model="numpy", boundscheck=False)      # not cached: it calls FPP's eval_custom,
+def fill_expression(c, code, consts, stack, nx, ny, nz):      # whose edits numba's cache would not see
     """InitialConcentrationExpression: muParser's double value at (x, y, z), stored as float."""
     NX = nx + 2
     NY = ny + 2
