@@ -425,3 +425,26 @@ class ContactMultiCadParams:
     depth: Optional[float] = None
     weight_by_distance: bool = False
     missing_pairs: list[tuple[int, int]] = field(default_factory=list)    # type pairs without <Energy> (0)
+
+
+# ---------------------------------------------------------------- ImplicitMotility, BiasVectorSteppable
+@dataclass
+class ImplicitMotilityParams:
+    """ImplicitMotility: ΔE = −λ·(unit COM displacement)·biasVec for the old and the new cell.
+
+    ``mode`` "by_type" when any <MotilityEnergyParameters> is given (types not listed get λ = 0),
+    else "by_cell" (each cell's ``lambdaMotility``)."""
+    mode: str = "by_cell"                      # "by_type" | "by_cell"
+    by_type: dict[int, float] = field(default_factory=dict)   # type id -> LambdaMotility
+
+
+@dataclass
+class BiasVectorSteppableSpec(SteppableSpec):
+    """``<Steppable Type="BiasVectorSteppable">`` (or the one ImplicitMotility loads, ``implicit``):
+    the bias vectors' update rule, run after every sweep.  ``bias_type`` as written in
+    ``<BiasChange Type>`` lower-cased ("white" without it); "manual" and "custom" update as
+    "white" (CompuCell3D's placeholders).  ``alpha``: persistent Alpha per type (others 0)."""
+    type: str = "BiasVectorSteppable"
+    bias_type: str = "white"                   # white | persistent | manual | custom
+    alpha: dict[int, float] = field(default_factory=dict)
+    implicit: bool = False                     # loaded by ImplicitMotility, not declared in the XML

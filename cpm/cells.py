@@ -9,7 +9,8 @@ whole table into numba code and growing the table never changes a kernel's type:
   ``set_pixel``; recomputation from the lattice must give identical numbers.
 - ``cf`` float64: CompuCell3D's centre-of-mass numerators ``xCM, yCM, zCM`` (exact
   integer sums on NoFlux axes, CompuCell3D's shifted floating sum on periodic axes,
-  cc3d-semantics §5.2) and double-precision per-cell parameters.
+  cc3d-semantics §5.2) and double-precision per-cell parameters (fluctAmpl, the
+  LengthConstraint values, lambdaMotility and biasVecX/Y/Z).
 - ``cp`` float32: the per-cell parameters CompuCell3D stores as ``float``
   (targetVolume, lambdaVolume, targetSurface, lambdaSurface, lambdaVecX/Y/Z).
 
@@ -31,7 +32,9 @@ NI = 15
 XCM, YCM, ZCM = 0, 1, 2               # CompuCell3D xCM/yCM/zCM (sums); COM = xCM / volume
 FLUCT = 3                             # fluctAmpl; < 0 means unset
 LEN_LAMBDA, LEN_TARGET, LEN_MINOR = 4, 5, 6
-NF = 7
+LAMBDA_MOTILITY = 7                   # CellG lambdaMotility (ImplicitMotility by cell id)
+BIAS_VEC_X, BIAS_VEC_Y, BIAS_VEC_Z = 8, 9, 10   # CellG biasVecX/Y/Z; a new cell has (1, 0, 0)
+NF = 11
 
 # ---- cp (float32) columns
 TARGET_VOLUME, LAMBDA_VOLUME, TARGET_SURFACE, LAMBDA_SURFACE = 0, 1, 2, 3
@@ -89,6 +92,7 @@ class CellTable:
         self.ci[cell_id, :] = 0
         self.cf[cell_id, :] = 0.0
         self.cf[cell_id, FLUCT] = -1.0
+        self.cf[cell_id, BIAS_VEC_X] = 1.0       # CompuCell3D's CellG() sets biasVecX = 1
         self.cp[cell_id, :] = 0.0
         self.ci[cell_id, TYPE] = type_id
         self.ci[cell_id, ALIVE] = 1

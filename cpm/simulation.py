@@ -97,6 +97,7 @@ class Simulation:
         # ---- chemical fields and the PDE solvers owning them (C++ steppables: after each sweep)
         from cpm.pde import build as build_pde
         self.fields, self.solvers = build_pde(self)
+        self._add_bias_steppers()
 
         # ---- terms, in registration (XML) order
         self.terms = []
@@ -114,6 +115,24 @@ class Simulation:
         self._trace = None
 
     # ------------------------------------------------------------------ setup
+    def _add_bias_steppers(self):
+        """BiasVectorSteppable (declared, or loaded by ImplicitMotility) joins the C++ steppables
+        run after each sweep, in CompuCell3D's ClassRegistry order: XML steppables in XML order,
+        the one ImplicitMotility loads after them."""
+        from cpm.bias_vector import BiasVectorSteppable, steppable_specs
+        specs = steppable_specs(self.model)
+        if not specs:
+            return
+        made = {id(s): BiasVectorSteppable(s, self) for s in specs}
+        by_spec = {id(getattr(s, "spec", None)): s for s in self.solvers}
+        ordered = []
+        for spec in self.model.steppables:
+            if id(spec) in made:
+                ordered.append(made.pop(id(spec)))
+            elif id(spec) in by_spec:
+                ordered.append(by_spec.pop(id(spec)))
+        self.solvers = ordered + list(by_spec.values()) + list(made.values())
+
     def _choose_seed(self, seed):
         if seed is None:
             seed = self.model.potts.random_seed

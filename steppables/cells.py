@@ -14,7 +14,8 @@ Names and permissions follow CompuCell3D's ``CellG`` (cc3d-semantics §1.1):
   ``iXX, iYY, iZZ, iXY, iXZ, iYZ``;
 * writable: ``type``, ``targetVolume``, ``lambdaVolume``, ``targetSurface``,
   ``lambdaSurface``, ``lambdaVecX/Y/Z`` (float32, as CompuCell3D stores them),
-  ``fluctAmpl`` (double, negative = unset), ``connectivityOn`` (bool);
+  ``fluctAmpl`` (double, negative = unset), ``connectivityOn`` (bool), ``lambdaMotility``
+  and ``biasVecX/Y/Z`` (double; ImplicitMotility; a new cell's bias is (1, 0, 0));
 * ``dict``: the per-cell Python dictionary (mutable; ``cell.dict = ...`` raises).
 
 Medium is not a cell: the field returns ``None`` for it, as CompuCell3D does.
@@ -23,14 +24,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.cells import (ALIVE, CLUSTER, CONN_ON, FLUCT, LAMBDA_SURFACE, LAMBDA_VEC_X, LAMBDA_VEC_Y,
-                       LAMBDA_VEC_Z, LAMBDA_VOLUME, SURFACE, TARGET_SURFACE, TARGET_VOLUME, TYPE, VOLUME,
-                       XCM, YCM, ZCM)
+from cpm.cells import (ALIVE, BIAS_VEC_X, BIAS_VEC_Y, BIAS_VEC_Z, CLUSTER, CONN_ON, FLUCT, LAMBDA_MOTILITY,
+                       LAMBDA_SURFACE, LAMBDA_VEC_X, LAMBDA_VEC_Y, LAMBDA_VEC_Z, LAMBDA_VOLUME, SURFACE,
+                       TARGET_SURFACE, TARGET_VOLUME, TYPE, VOLUME, XCM, YCM, ZCM)
 
 READ_ONLY = ("id", "clusterId", "volume", "surface", "xCM", "yCM", "zCM", "xCOM", "yCOM", "zCOM",
              "iXX", "iYY", "iZZ", "iXY", "iXZ", "iYZ")
 WRITABLE = ("type", "targetVolume", "lambdaVolume", "targetSurface", "lambdaSurface",
-            "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl", "connectivityOn")
+            "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl", "connectivityOn",
+            "lambdaMotility", "biasVecX", "biasVecY", "biasVecZ")
 # CompuCell3D CellG members this engine does not provide (yet)
 NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "lX", "lY", "lZ", "ecc", "targetClusterSurface",
                 "lambdaClusterSurface", "clusterSurface", "subtype", "pyAttrib", "sbml",
@@ -82,6 +84,18 @@ def _cp_property(col, name):
             value = _real(value, name)
         self._inv.sim.cells.cp[self._id, col] = value
     return property(getter, setter, doc=f"cell.{name} (float32, writable)")
+
+
+def _cf_property(col, name):
+    """A double per-cell parameter (CompuCell3D ``double``), stored as written."""
+    def getter(self):
+        return float(self._inv.sim.cells.cf[self._id, col])
+
+    def setter(self, value):
+        if value.__class__ is not float:
+            value = _real(value, name)
+        self._inv.sim.cells.cf[self._id, col] = value
+    return property(getter, setter, doc=f"cell.{name} (double, writable)")
 
 
 def _real(value, name):
@@ -190,6 +204,12 @@ class CellG:
         self._inv.sim.cells.cf[self._id, FLUCT] = value if value.__class__ is float else _real(value, "fluctAmpl")
 
     fluctAmpl = property(_get_fluct, _set_fluct, doc="per-cell fluctuation amplitude (negative = unset)")
+
+    # ImplicitMotility (by cell id) and the BiasVectorSteppable's vectors
+    lambdaMotility = _cf_property(LAMBDA_MOTILITY, "lambdaMotility")
+    biasVecX = _cf_property(BIAS_VEC_X, "biasVecX")
+    biasVecY = _cf_property(BIAS_VEC_Y, "biasVecY")
+    biasVecZ = _cf_property(BIAS_VEC_Z, "biasVecZ")
 
     def _get_conn(self):
         return bool(self._inv.sim.cells.ci[self._id, CONN_ON])

@@ -30,7 +30,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "ElasticityEnergy": "Elasticity",
     "ElasticityTracker": "ElasticityTracker",
     "GlobalBoundaryPixelTracker": "GlobalBoundaryPixelTracker",
-    "ImplicitMotility": "ImplicitMotility",
     "Mitosis": "Mitosis",
     "MitosisSimple": "MitosisSimple",
     "OrientedContact": "OrientedContact",
@@ -48,7 +47,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
 
 NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "AdvectionDiffusionSolverFE": "AdvectionDiffusionSolverFE",
-    "BiasVectorSteppable": "BiasVectorSteppable",
     "BoxWatcher": "BoxWatcher",
     "CGALMeshDumper": "CGALMeshDumper",
     "CleaverMeshDumper": "CleaverMeshDumper",
@@ -102,4 +100,5 @@ EXPECTED_REQUIRES: dict[str, tuple[str, ...]] = {
     "ContactCompartment": (),
     "PolarizationVector": (),
     "CellOrientation": ("PolarizationVector", "CenterOfMass"),
+    "ImplicitMotility": ("CenterOfMass",),
 }

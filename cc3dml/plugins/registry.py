@@ -32,6 +32,8 @@ MODULES: tuple[str, ...] = (
     "adhesion_flex",
     "contact_local_product",
     "contact_multi_cad",
+    "implicit_motility",
+    "bias_vector_steppable",
 )
 
 _BY_KIND: Optional[dict[str, dict[str, ElementParser]]] = None

@@ -75,6 +75,11 @@ def _external_potential(p, sim):
     return ExternalPotentialTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.periodic_arr)
 
 
+def _implicit_motility(p, sim):
+    from cpm.energy.implicit_motility import ImplicitMotilityTerm
+    return ImplicitMotilityTerm(p.params, sim.n_types)
+
+
 def _chemotaxis(p, sim):
     from cpm.energy.chemotaxis import ChemotaxisTerm
     return ChemotaxisTerm(p.params, sim)
@@ -97,6 +102,7 @@ TERMS = {
     "Connectivity": _connectivity,
     "ConnectivityGlobal": _connectivity_global,
     "ExternalPotential": _external_potential,
+    "ImplicitMotility": _implicit_motility,
     "Chemotaxis": _chemotaxis,
     "AdhesionFlex": _adhesion_flex,
     "ContactLocalProduct": _contact_local_product,
