@@ -218,12 +218,20 @@ class DiffusionFieldSpec:
     thresholds: Optional[tuple[float, float]] = None   # <ConcentrationThresholds> (min, max)
     bc_kinds: tuple[str, ...] = (BC_PERIODIC,) * 6     # min x, max x, min y, max y, min z, max z
     bc_values: tuple[float, ...] = (0.0,) * 6
+    additional_term: Optional[str] = None      # <AdditionalTerm> (ReactionDiffusionSolverFE only)
     source: Source = field(default_factory=Source)
 
 
 @dataclass
 class DiffusionSolverFESpec(SteppableSpec):
     """``<Steppable Type="DiffusionSolverFE">``: the fields it owns and solves, in XML order."""
+    fields: list[DiffusionFieldSpec] = field(default_factory=list)
+
+
+@dataclass
+class ReactionDiffusionSolverFESpec(SteppableSpec):
+    """``<Steppable Type="ReactionDiffusionSolverFE">``: its fields, in XML order (each with its
+    ``additional_term``; the reaction terms may name every field of this solver)."""
     fields: list[DiffusionFieldSpec] = field(default_factory=list)
 
 

@@ -144,7 +144,7 @@ def parse(el, ctx):
                 ctx.warn(e, f"ChemotaxisByType for type {e.get('Type')} in field {name} is given again: the later "
                             "entry is used, as in CompuCell3D")
             spec.by_type[cd.type_id] = cd
-        if solver != "DiffusionSolverFE":
+        if solver not in ("DiffusionSolverFE", "ReactionDiffusionSolverFE"):
             ctx.not_implemented(cf, solver, f"Chemotaxis on field {name}: its solver {solver} is not implemented yet")
             continue
         params.fields.append(spec)

@@ -35,6 +35,7 @@ FluctuationCompensator, ReadFromFile) are reported as not implemented.
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass, field
 from typing import Optional
 
 from ..errors import did_you_mean
@@ -62,12 +63,26 @@ UNUSED = {
                          "sub-steps from the largest diffusion and decay constants", None),
     "CouplingTerm": ("CompuCell3D's DiffusionSolverFE (CPU) reads CouplingTerm but never applies it", None),
     "AdditionalTerm": ("CompuCell3D's DiffusionSolverFE (CPU) ignores AdditionalTerm",
-                       "reaction terms need ReactionDiffusionSolverFE (not implemented yet)"),
+                       'reaction terms need <Steppable Type="ReactionDiffusionSolverFE">'),
     "CallUserFuncs": ("CompuCell3D's DiffusionSolverFE (CPU) ignores user functions", None),
     "CFunc": ("CompuCell3D's DiffusionSolverFE (CPU) ignores user functions", None),
     "FuncName": ("CompuCell3D's DiffusionSolverFE (CPU) ignores user functions", None),
     "FieldDependencies": ("CompuCell3D's DiffusionSolverFE (CPU) ignores user functions", None),
 }
+
+
+@dataclass
+class SolverDialect:
+    """What one explicit solver of the DiffusionSolverFE family reads and uses (the parsing of
+    ``<DiffusionField>`` is shared; ReactionDiffusionSolverFE passes its own)."""
+    name: str = NAME
+    known: tuple = KNOWN                      # the steppable's children
+    unused: dict = field(default_factory=lambda: UNUSED)   # DiffusionData elements read, never used
+    delta_x_note: str = ("DeltaX barely matters in CompuCell3D's DiffusionSolverFE: the constants are per "
+                         "pixel and MCS; it only scales ConstantDerivative values on axes 1 or 2 pixels long")
+
+
+DIFFUSION_SOLVER_FE = SolverDialect()
 FLT_MIN = 1.1754943508222875e-38
 FLT_MAX = 3.4028234663852886e+38
 AXES = {"x": 0, "X": 0, "y": 1, "Y": 1, "z": 2, "Z": 2}
@@ -175,7 +190,7 @@ def _expression(ctx, el, fs: DiffusionFieldSpec) -> None:
     fs.initial_expression = text
 
 
-def _diffusion_data(ctx, data, fs: DiffusionFieldSpec) -> None:
+def _diffusion_data(ctx, data, fs: DiffusionFieldSpec, dialect: SolverDialect = DIFFUSION_SOLVER_FE) -> None:
     ctx.check_children(data, DATA_KNOWN, "<DiffusionData>")
     for tag in ("DiffusionConstant", "GlobalDiffusionConstant"):
         e = ctx.first(data, tag)
@@ -201,18 +216,17 @@ def _diffusion_data(ctx, data, fs: DiffusionFieldSpec) -> None:
         if v is not None:
             fs.delta_x = v
             if v != 1.0:
-                ctx.warn(e, "DeltaX barely matters in CompuCell3D's DiffusionSolverFE: the constants are per "
-                            "pixel and MCS; it only scales ConstantDerivative values on axes 1 or 2 pixels long")
-    for tag, (why, hint) in UNUSED.items():
+                ctx.warn(e, dialect.delta_x_note)
+    for tag, (why, hint) in dialect.unused.items():
         e = ctx.first(data, tag, warn_repeats=False)
         if e is not None:
             ctx.warn(e, f"{why}: ignored, as in CompuCell3D", hint)
     e = ctx.first(data, "UseBoxWatcher")
     if e is not None:
-        ctx.not_implemented(e, "DiffusionSolverFE UseBoxWatcher",
-                            "DiffusionSolverFE UseBoxWatcher (solving only inside the cells' bounding box) "
+        ctx.not_implemented(e, f"{dialect.name} UseBoxWatcher",
+                            f"{dialect.name} UseBoxWatcher (solving only inside the cells' bounding box) "
                             "is not implemented yet", "remove <UseBoxWatcher/> to solve on the whole lattice")
-    th = ctx.first(data, "ConcentrationThresholds")
+    th = ctx.first(data, "ConcentrationThresholds") if "ConcentrationThresholds" not in dialect.unused else None
     if th is not None:
         lo, hi = FLT_MIN, FLT_MAX
         if th.get("MinConcentration") is not None:
@@ -236,7 +250,8 @@ def _diffusion_data(ctx, data, fs: DiffusionFieldSpec) -> None:
         if th.get("MinConcentration") is None:
             ctx.warn(th, "ConcentrationThresholds without MinConcentration clamps every concentration to at "
                          f"least {FLT_MIN:.3g} (CompuCell3D's default minimum), so nothing reaches 0")
-    ex = ctx.first(data, "InitialConcentrationExpression")
+    ex = ctx.first(data, "InitialConcentrationExpression") \
+        if "InitialConcentrationExpression" not in dialect.unused else None
     fn = ctx.first(data, "ConcentrationFileName")
     if ex is not None:
         _expression(ctx, ex, fs)
@@ -298,7 +313,7 @@ def _secretion_data(ctx, sd, fs: DiffusionFieldSpec) -> None:
             first_wins(fs.uptake, t, e, f"Uptake of {name}", (mx, rel))
 
 
-def _boundary_conditions(ctx, bc, fs: DiffusionFieldSpec, potts_periodic) -> None:
+def _boundary_conditions(ctx, bc, fs: DiffusionFieldSpec, potts_periodic, solver: str = NAME) -> None:
     ctx.check_children(bc, ("Plane",), "<BoundaryConditions>")
     kinds = [BC_PERIODIC] * 6
     values = [0.0] * 6
@@ -343,7 +358,7 @@ def _boundary_conditions(ctx, bc, fs: DiffusionFieldSpec, potts_periodic) -> Non
     for a in range(3):
         if a not in seen and ctx.dim is not None and ctx.dim[a] > 1 and not potts_periodic[a]:
             ctx.warn(bc, f"field {fs.name}: <BoundaryConditions> does not mention axis {'XYZ'[a]}, so "
-                         f"CompuCell3D's DiffusionSolverFE makes it Periodic (not the Potts NoFlux boundary)",
+                         f"CompuCell3D's {solver} makes it Periodic (not the Potts NoFlux boundary)",
                      f'add <Plane Axis="{"XYZ"[a]}"><ConstantDerivative PlanePosition="Min" Value="0"/>'
                      f'<ConstantDerivative PlanePosition="Max" Value="0"/></Plane> for no flux')
     fs.bc_kinds = tuple(kinds)
@@ -364,16 +379,23 @@ def _potts_periodic(el):
 
 
 def parse(el, ctx):
-    ctx.check_children(el, KNOWN, "the DiffusionSolverFE steppable")
+    return parse_solver(el, ctx, DIFFUSION_SOLVER_FE, DiffusionSolverFESpec)[0]
+
+
+def parse_solver(el, ctx, dialect: SolverDialect, spec_cls):
+    """The steppable ``el`` of ``dialect``'s solver: (spec, [(<DiffusionField> element, field spec)])."""
+    NAME = dialect.name
+    ctx.check_children(el, dialect.known, f"the {NAME} steppable")
     freq = 1
     if el.get("Frequency") is not None:
         try:
             freq = max(parse_int(el.get("Frequency"), unsigned=True)[0], 1)
         except ValueProblem:
             freq = 1                          # reported by the steppable loop
-    spec = DiffusionSolverFESpec(type=NAME, frequency=freq, source=ctx.src(el))
-    for tag, feature in (("FluctuationCompensator", "DiffusionSolverFE FluctuationCompensator"),
-                         ("ReadFromFile", "DiffusionSolverFE ReadFromFile")):
+    spec = spec_cls(type=NAME, frequency=freq, source=ctx.src(el))
+    pairs = []
+    for tag, feature in (("FluctuationCompensator", f"{NAME} FluctuationCompensator"),
+                         ("ReadFromFile", f"{NAME} ReadFromFile")):
         e = ctx.first(el, tag, warn_repeats=False)
         if e is not None:
             ctx.not_implemented(e, feature, f"{feature} is not implemented yet")
@@ -385,7 +407,7 @@ def parse(el, ctx):
     names: dict[str, int] = {}
     fields = ctx.children(el, "DiffusionField")
     if not fields:
-        ctx.warn(el, "DiffusionSolverFE declares no <DiffusionField>: it has no effect")
+        ctx.warn(el, f"{NAME} declares no <DiffusionField>: it has no effect")
     for fe in fields:
         ctx.check_children(fe, FIELD_KNOWN, "<DiffusionField>")
         name = field_name_of(fe)
@@ -402,7 +424,7 @@ def parse(el, ctx):
         fs.bc_kinds = tuple(BC_PERIODIC if potts_periodic[i // 2] else BC_DERIVATIVE for i in range(6))
         data = ctx.first(fe, "DiffusionData")
         if data is not None:
-            _diffusion_data(ctx, data, fs)
+            _diffusion_data(ctx, data, fs, dialect)
         else:
             ctx.warn(fe, f"field {name} has no <DiffusionData>: it neither diffuses nor decays")
         sd = ctx.first(fe, "SecretionData")
@@ -410,13 +432,13 @@ def parse(el, ctx):
             _secretion_data(ctx, sd, fs)
         rf = ctx.first(fe, "ReadFromFile", warn_repeats=False)
         if rf is not None:
-            ctx.not_implemented(rf, "DiffusionSolverFE ReadFromFile", "DiffusionSolverFE ReadFromFile is not "
-                                                                       "implemented yet")
+            ctx.not_implemented(rf, f"{NAME} ReadFromFile", f"{NAME} ReadFromFile is not implemented yet")
         bc = ctx.first(fe, "BoundaryConditions")
         if bc is not None:
-            _boundary_conditions(ctx, bc, fs, potts_periodic)
+            _boundary_conditions(ctx, bc, fs, potts_periodic, NAME)
         spec.fields.append(fs)
-    return spec
+        pairs.append((fe, fs))
+    return spec, pairs
 
 
 PARSERS = [ElementParser(name=NAME, kind=STEPPABLE, parse=parse, role=ROLE_STEPPABLE,

@@ -41,6 +41,8 @@ CONSTANTS = {"_pi": math.pi, "_e": math.e}
 OP_CONST, OP_VAR, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_F1, OP_F2 = range(10)
 OP_MIN, OP_MAX, OP_SUM, OP_AVG = 10, 11, 12, 13
 OP_LT, OP_GT, OP_LE, OP_GE, OP_EQ, OP_NE = 14, 15, 16, 17, 18, 19
+OP_SEL = 20                          # c ? a : b (pops c, a, b); only with compile_law(ternary=True)
+_SEL = "_sel_"
 FUNC1 = ("sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh",
          "log2", "log10", "log", "ln", "exp", "sqrt", "sign", "rint", "abs")
 FUNC2 = ("atan2",)
@@ -58,7 +60,8 @@ class LawError(ValueError):
 
 def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
                 builtins: tuple[str, ...] = BUILTIN_VARS, where: str = "LinkConstituentLaw",
-                example: str = "Lambda*(Length-TargetLength)^2"):
+                example: str = "Lambda*(Length-TargetLength)^2", max_builtins: int = 3,
+                ternary: bool = False, unknown_hint: Optional[str] = None):
     """Compile a LinkConstituentLaw expression into ``(program, constants, stack_depth)``.
 
     ``builtins`` names the (at most three) run-time variables, in the order of the
@@ -71,6 +74,11 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
     constants for the whole run).  muParser's ``^`` (right-associative, binding tighter
     than unary minus, as Python's ``**``) is accepted.  Anything else — attribute access,
     calls to other functions, names not defined — raises :class:`LawError`.
+
+    ``max_builtins`` raises the number of run-time variables for evaluators that take them
+    as an array (ReactionDiffusionSolverFE's ``cpm.pde.expr.eval_vars``); ``ternary``
+    accepts muParser's ``c ? a : b`` (opcode ``OP_SEL``, which only that evaluator knows);
+    ``unknown_hint`` replaces the hint of an unknown name when no close match exists.
     """
     variables = dict(variables or {})
     text = (expression or "").strip()
@@ -80,8 +88,12 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
         raise LawError("'**' is not muParser syntax", "write powers with ^, e.g. (Length-TargetLength)^2")
     for bad, hint in (("&&", "logical operators are not supported"), ("||", "logical operators are not supported"),
                       ("?", "the ?: operator is not supported")):
-        if bad in text:
+        if bad in text and not (ternary and bad == "?"):
             raise LawError(f"'{bad}' is not supported in {where} here", hint)
+    if ternary:
+        if _SEL in text:
+            raise LawError(f"unknown function '{_SEL}' in the expression")
+        text = _rewrite_ternary(" ".join(text.split()))
     try:
         tree = ast.parse(text.replace("^", "**"), mode="eval")
     except SyntaxError as e:
@@ -100,8 +112,8 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
         consts.append(float(v))
         push(OP_CONST, len(consts) - 1)
 
-    if len(builtins) > 3:
-        raise ValueError("compile_law: at most three run-time variables")
+    if len(builtins) > max_builtins:
+        raise ValueError(f"compile_law: at most {max_builtins} run-time variables")
     names = list(builtins) + list(variables) + list(CONSTANTS)
 
     def visit(n):
@@ -117,7 +129,7 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
             if n.id in CONSTANTS:
                 return const(CONSTANTS[n.id])
             raise LawError(f"unknown variable '{n.id}' in the expression",
-                           did_you_mean(n.id, names, "variables") or
+                           did_you_mean(n.id, names, "variables") or unknown_hint or
                            "define it with <Variable Name=... Value=.../>")
         if isinstance(n, ast.BinOp) and type(n.op) in _BINOPS:
             visit(n.left)
@@ -135,6 +147,10 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
         if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and not n.keywords:
             f = n.func.id
             args = n.args
+            if ternary and f == _SEL and len(args) == 3:
+                for a in args:
+                    visit(a)
+                return push(OP_SEL, 0, -2)
             if f in FUNC1 or f in FUNC2:
                 want = 1 if f in FUNC1 else 2
                 if len(args) != want:
@@ -157,6 +173,64 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
 
     visit(tree)
     return prog, consts, max(depth[1], 1)
+
+
+def _split_top(s: str, seps: str):
+    """Positions of the characters of ``seps`` outside parentheses."""
+    out, depth = [], 0
+    for i, ch in enumerate(s):
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+        elif depth == 0 and ch in seps:
+            out.append(i)
+    return out
+
+
+def _rewrite_ternary(s: str) -> str:
+    """muParser's ``c ? a : b`` (lowest precedence, right-associative) as ``_sel_((c),(a),(b))``,
+    inside parentheses and argument lists too."""
+    marks = _split_top(s, "?:")
+    q = next((i for i in marks if s[i] == "?"), None)
+    if q is None:
+        if any(s[i] == ":" for i in marks):
+            raise LawError("':' without a matching '?'", "write a conditional as  condition ? value : other")
+        out, i, depth, start = [], 0, 0, None
+        for j, ch in enumerate(s):          # rewrite each top-level parenthesis group's arguments
+            if ch == "(":
+                if depth == 0:
+                    out.append(s[i:j + 1])
+                    start = j + 1
+                depth += 1
+            elif ch == ")":
+                depth -= 1
+                if depth == 0 and start is not None:
+                    inner = s[start:j]
+                    cuts = [-1] + _split_top(inner, ",") + [len(inner)]
+                    out.append(",".join(_rewrite_ternary(inner[a + 1:b]) for a, b in zip(cuts, cuts[1:])))
+                    i = j
+                    start = None
+        out.append(s[i:])
+        return "".join(out)
+    level, colon = 0, None
+    for i in marks:
+        if i <= q:
+            continue
+        if s[i] == "?":
+            level += 1
+        elif level == 0:
+            colon = i
+            break
+        else:
+            level -= 1
+    if colon is None:
+        raise LawError("'?' without a matching ':'", "write a conditional as  condition ? value : other")
+    parts = (s[:q], s[q + 1:colon], s[colon + 1:])
+    if any(not p.strip() for p in parts):
+        raise LawError("a conditional needs a condition, a value and another value",
+                       "write a conditional as  condition ? value : other")
+    return f"{_SEL}(" + ",".join(f"({_rewrite_ternary(p)})" for p in parts) + ")"
 
 
 def evaluate_law(program, consts, lam: float, length: float, target: float) -> float:

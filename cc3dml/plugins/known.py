@@ -67,7 +67,6 @@ NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "PolygonInitializer": "PolygonInitializer",
     "RandomBlobInitializer": "RandomBlobInitializer",
     "RandomFieldInitializer": "RandomFieldInitializer",
-    "ReactionDiffusionSolverFE": "ReactionDiffusionSolverFE",
     "ReactionDiffusionSolverFE_OpenCL_Implicit": "ReactionDiffusionSolverFE_OpenCL_Implicit",
     "ReactionDiffusionSolverFE_SavHog": "ReactionDiffusionSolverFE_SavHog",
     "ReactionDiffusionSolverFVM": "ReactionDiffusionSolverFVM",

@@ -28,6 +28,7 @@ MODULES: tuple[str, ...] = (
     "external_potential",
     "focal_point_plasticity",
     "diffusion_solver_fe",
+    "reaction_diffusion_solver_fe",
     "chemotaxis",
     "adhesion_flex",
     "contact_local_product",

@@ -103,8 +103,10 @@ def prep_type_ghosts(tp, nx, ny, nz, per):
 
 
 @njit(**OPT)
-def bc_ghosts(c, nx, ny, nz, kinds, vals, dx):
-    """boundaryConditionInit (detailed branch): the concentration ghost layers of one field."""
+def bc_ghosts(c, nx, ny, nz, kinds, vals, dx, fe_quirk=True):
+    """boundaryConditionInit (detailed branch): the concentration ghost layers of one field
+    (``fe_quirk``: DiffusionSolverFE's max-x ConstantDerivative test of ny; ReactionDiffusionSolverFE
+    has none)."""
     NX = nx + 2
     NY = ny + 2
     d = np.float32(dx)
@@ -122,7 +124,7 @@ def bc_ghosts(c, nx, ny, nz, kinds, vals, dx):
                         c[r] = c[r + 1] - np.float32(vals[0]) * d
                     if kinds[1] == K_VALUE:
                         c[r + nx + 1] = np.float32(vals[1])
-                    elif kinds[1] == K_DERIVATIVE and ny > 1:      # sic: CompuCell3D tests ny here
+                    elif kinds[1] == K_DERIVATIVE and (ny > 1 or not fe_quirk):   # sic: DSFE tests ny here
                         c[r + nx + 1] = c[r + nx] + np.float32(vals[1]) * d
     if ny > 1:
         for x in range(1, nx + 1):
@@ -339,22 +341,39 @@ def bc_indicator(dims) -> np.ndarray:
 
 
 # ------------------------------------------------------------------ one field's packed parameters
+def _type_tables(fs):
+    """float32[NTYPES] diffusion and decay coefficients of a field (by type, else the constant)."""
+    f32 = np.float32
+    diff = np.full(NTYPES, f32(fs.diffusion_constant), dtype=np.float32)
+    decay = np.full(NTYPES, f32(fs.decay_constant), dtype=np.float32)
+    for t, v in fs.decay_by_type.items():
+        decay[t] = f32(v)
+    for t, v in fs.diffusion_by_type.items():
+        diff[t] = f32(v)
+    return diff, decay
+
+
+def field_substeps(fs, stable) -> int:
+    """CompuCell3D's sub-steps per MCS for one field: max(ceil(maxD / maxStableD),
+    ceil(maxDecay / (1 - FLT_MIN))) in float, negative maxima counting as 0."""
+    f32 = np.float32
+    diff, decay = _type_tables(fs)
+    max_d = max(f32(0.0), diff.max())
+    max_k = max(f32(0.0), decay.max())
+    return int(max(math.ceil(f32(max_d) / f32(stable)), math.ceil(f32(max_k) / f32(1.0))))
+
+
 class _Field:
-    def __init__(self, fs, n_types, stable):
+    """A field's per-type tables with every rate divided by ``n_sub`` (its own sub-step count,
+    or the one a solver imposes on all its fields: ReactionDiffusionSolverFE)."""
+
+    def __init__(self, fs, n_types, stable, n_sub=None):
         self.spec = fs
         self.name = fs.name
         f32 = np.float32
-        diff = np.full(NTYPES, f32(fs.diffusion_constant), dtype=np.float32)
-        decay = np.full(NTYPES, f32(fs.decay_constant), dtype=np.float32)
-        for t, v in fs.decay_by_type.items():
-            decay[t] = f32(v)
-        for t, v in fs.diffusion_by_type.items():
-            diff[t] = f32(v)
+        diff, decay = _type_tables(fs)
         self.variable = bool(fs.diffusion_by_type)
-        max_d = max(f32(0.0), diff.max())
-        max_k = max(f32(0.0), decay.max())
-        # CompuCell3D: max(ceil(maxD / maxStableD), ceil(maxDecay / (1 - FLT_MIN))) in float
-        n = int(max(math.ceil(f32(max_d) / f32(stable)), math.ceil(f32(max_k) / f32(1.0))))
+        n = field_substeps(fs, stable) if n_sub is None else int(n_sub)
         self.n_sub = n
         scale = f32(n) if n > 0 else f32(1.0)
         if n > 0:
@@ -411,7 +430,7 @@ class DiffusionSolverFE:
         dims = sim.lattice.dims
         self.dims = dims
         self.stable = STABLE_2D if min(dims) == 1 else STABLE_3D
-        self.fields = [_Field(fs, sim.n_types, self.stable) for fs in spec.fields]
+        self.fields = self._make_fields(spec)
         P = sim.fields.n_padded
         self.tp = np.zeros(P, dtype=np.uint8)
         self.scratch = np.zeros(P, dtype=np.float32)
@@ -430,12 +449,15 @@ class DiffusionSolverFE:
         old = [f.name for f in self.fields]
         new = [fs.name for fs in spec.fields]
         if new != old:
-            raise NotImplementedError(f"steering DiffusionSolverFE: the fields changed ({old} -> {new}); adding, "
+            raise NotImplementedError(f"steering {self.name}: the fields changed ({old} -> {new}); adding, "
                                       f"removing or renaming fields while running is not supported (nor is it in "
                                       f"CompuCell3D)")
         self.spec = spec
         self.frequency = max(int(spec.frequency), 1)
-        self.fields = [_Field(fs, self.sim.n_types, self.stable) for fs in spec.fields]
+        self.fields = self._make_fields(spec)
+
+    def _make_fields(self, spec) -> list:
+        return [_Field(fs, self.sim.n_types, self.stable) for fs in spec.fields]
 
     def row(self, f: _Field) -> np.ndarray:
         return self.sim.fields.storage[self.sim.fields.index[f.name]]
