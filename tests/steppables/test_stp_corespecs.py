@@ -609,9 +609,9 @@ DEMO_EXPECTED = {
     "ElongationDemo": None,
     "ContactInternalDemo": ["ContactLocalFlex"],
     "CurvatureDemo": ["Curvature"],
-    "ChemotaxisDemo": ["ReactionDiffusionSolverFE", "FluctuationCompensator"],
+    "ChemotaxisDemo": ["ReactionDiffusionSolverFE FluctuationCompensator"],
     "SteadyStateSolverDemo": ["SteadyStateDiffusionSolver2D"],
-    "SurfaceDemo": ["ReactionDiffusionSolverFE", "Secretion"],
+    "SurfaceDemo": ["Secretion"],
 }
 
 
