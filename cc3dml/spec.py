@@ -184,6 +184,9 @@ class BlobRegion:
 class BlobInitializerSpec:
     regions: list[BlobRegion]
     source: Source = field(default_factory=Source)
+    # the legacy form's <CellSortInit>yes</CellSortInit>: each cell, in id order, becomes type 1 or 2
+    # with probability 1/2 (CompuCell3D's generator) after the blob is laid out
+    cell_sort_init: bool = False
 
 
 @dataclass

@@ -19,7 +19,7 @@ def apply_initializers(sim) -> None:
         elif isinstance(init, UniformInitializerSpec):
             _apply_grid(sim, init.regions, blob=False)
         elif isinstance(init, BlobInitializerSpec):
-            _apply_grid(sim, init.regions, blob=True)
+            _apply_grid(sim, init.regions, blob=True, cell_sort=init.cell_sort_init)
         else:  # pragma: no cover - the front end only produces the three above
             raise NotImplementedError(f"initializer {type(init).__name__} is not implemented yet")
 
@@ -46,18 +46,20 @@ def apply_pif_boxes(sim, boxes) -> dict[int, int]:
 
 
 def _type_rng(sim):
-    """CompuCell3D's singleton generator (same kind and seed as the Potts stream)."""
+    """CompuCell3D's singleton generator (same kind and seed as the Potts stream):
+    (integer draw f(a, b), ratio draw f()) sharing one state."""
     kind = sim.semantics.rng_kind(sim.model.potts.rng_name)
     if kind == "mt":
         st = rngmod.mt_new(sim.semantics.mt_seed(sim.seed))
-        return lambda a, b: int(rngmod.mt_integer(st, a, b))
+        return (lambda a, b: int(rngmod.mt_integer(st, a, b))), (lambda: float(rngmod.mt_ratio(st)))
     st = rngmod.knuth_new(sim.seed)
-    return lambda a, b: int(rngmod.knuth_integer(st, a, b))
+    return (lambda a, b: int(rngmod.knuth_integer(st, a, b))), (lambda: float(rngmod.knuth_ratio(st)))
 
 
-def _apply_grid(sim, regions, blob: bool) -> None:
+def _apply_grid(sim, regions, blob: bool, cell_sort: bool = False) -> None:
     nx, ny, nz = sim.lattice.dims
-    draw = _type_rng(sim)
+    draw, ratio = _type_rng(sim)
+    made = []
     for r in regions:
         w, g = int(r.width), int(r.gap)
         step = w + g
@@ -74,7 +76,15 @@ def _apply_grid(sim, regions, blob: bool) -> None:
                         d2 = (x0 - c[0]) ** 2 + (y0 - c[1]) ** 2 + ((z0 - c[2]) ** 2 if nz > 1 else 0)
                         if d2 >= r.radius ** 2:
                             continue
-                    t = r.types[draw(0, len(r.types) - 1)] if len(r.types) > 1 else r.types[0]
+                    if not r.types:
+                        t = 1                    # CompuCell3D's default type without <Types>
+                    else:
+                        t = r.types[draw(0, len(r.types) - 1)] if len(r.types) > 1 else r.types[0]
                     x1, y1, z1 = min(x0 + w, nx) - 1, min(y0 + w, ny) - 1, min(z0 + wz, nz) - 1
                     cid = sim.create_cell(t)
                     sim.set_pixels(sim.lattice.box_indices(x0, x1, y0, y1, z0, z1), cid)
+                    made.append(cid)
+    if cell_sort:
+        for cid in made:
+            if sim.cells.is_alive(cid):
+                sim.set_cell_type(cid, 1 if ratio() < 0.5 else 2)

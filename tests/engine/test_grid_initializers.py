@@ -69,3 +69,22 @@ def test_blob_keeps_the_squares_whose_corner_is_inside_the_radius():
     assert np.array_equal(sim_of((30, 30, 1), '<Steppable Type="BlobInitializer"><Region><Center x="15" '
                                               'y="15" z="0"/><Radius>7</Radius><Width>3</Width><Types>A,B'
                                               '</Types></Region></Steppable>').lattice.field, sim.lattice.field)
+
+
+def test_legacy_blob_form_centres_the_blob_and_sorts_types_at_random():
+    # top-level Radius/Width/Gap: one blob at the lattice centre, cells of type 1 ...
+    legacy = '<Steppable Type="BlobInitializer"><Gap>0</Gap><Width>3</Width><Radius>7</Radius>{}</Steppable>'
+    ref = sim_of((30, 30, 1), '<Steppable Type="BlobInitializer"><Region><Center x="15" y="15" z="0"/>'
+                              '<Radius>7</Radius><Width>3</Width><Types>A</Types></Region></Steppable>')
+    sim = sim_of((30, 30, 1), legacy.format(""))
+    assert np.array_equal(sim.lattice.field, ref.lattice.field)
+    assert set(sim.cells.ci[sim.cells.alive_ids(), 0].tolist()) == {1}
+    # ... and with CellSortInit each cell becomes type 1 or 2 (a coin per cell, fixed by the seed)
+    srt = sim_of((30, 30, 1), legacy.format("<CellSortInit>yes</CellSortInit>"))
+    assert np.array_equal(srt.lattice.field, ref.lattice.field)
+    types = srt.cells.ci[srt.cells.alive_ids(), 0].tolist()
+    n = len(types)
+    assert set(types) == {1, 2}
+    assert abs(types.count(1) - n / 2) <= 3 * (n / 4) ** 0.5       # binomial(n, 1/2) within 3 sd
+    again = sim_of((30, 30, 1), legacy.format("<CellSortInit>yes</CellSortInit>"))
+    assert again.cells.ci[again.cells.alive_ids(), 0].tolist() == types

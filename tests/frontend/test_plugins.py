@@ -356,3 +356,16 @@ def test_cell_orientation_params_dependencies_and_zero_energy_warning():
     m = parse(model_xml(body='<Plugin Name="CellOrientation"><Algorithm>Fancy</Algorithm></Plugin>'))
     assert m.plugin("CellOrientation").params.algorithm == "PixelBased"
     assert any("CellOrientation Algorithm 'Fancy' is not one CompuCell3D knows" in w for w in m.warnings)
+
+
+def test_legacy_blob_initializer_form_messages():
+    # CompuCell3D's old form without <Region>: needs Radius, makes type 1 (and 2 with CellSortInit)
+    assert "the legacy BlobInitializer form needs <Radius>" in one_error(
+        model_xml(body='<Steppable Type="BlobInitializer"><Width>5</Width></Steppable>'))
+    msg = one_error(model_xml(body='<Steppable Type="BlobInitializer"><Radius>4</Radius><Engulfment '
+                                   'BottomType="Body" TopType="Wall" EngulfmentCutoff="3" '
+                                   'EngulfmentCoordinate="x"/></Steppable>'))
+    assert "BlobInitializer <Engulfment> is not implemented yet" in msg
+    m = parse(model_xml(body='<Steppable Type="BlobInitializer"><Region><Center x="5" y="5" z="0"/>'
+                             '<Radius>3</Radius><Types>Body</Types></Region><Width>4</Width></Steppable>'))
+    assert any("top-level Width ignored because <Region> elements are given" in w for w in m.warnings)
