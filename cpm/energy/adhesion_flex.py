@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import CLUSTER, TYPE
-from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
 # eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
@@ -284,7 +284,7 @@ class AdhesionFlexPlugin:
 
     # ---- the data accessor (``accessor.get(cell.extraAttribPtr).adhesionMoleculeDensityVec``)
     def getAdhesionFlexDataAccessorPtr(self):
-        return _Accessor(self._t)
+        return DataAccessor(self._t, AdhesionFlexData)
 
 
 class AdhesionFlexData:
@@ -309,18 +309,3 @@ class AdhesionFlexData:
 
     def assignAdhesionMoleculeDensityVector(self, _adhesionVector):
         self.adhesionMoleculeDensityVec = _adhesionVector
-
-
-class _Accessor:
-    def __init__(self, term):
-        self._t = term
-
-    def get(self, extra_attrib_ptr):
-        return AdhesionFlexData(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
-
-
-def get_plugin(sim):
-    for t in getattr(sim, "terms", ()):
-        if isinstance(t, AdhesionFlexTerm):
-            return t.plugin
-    return None

@@ -124,6 +124,18 @@ class CellVectors:
         return int(self.lengths[c])
 
 
+class DataAccessor:
+    """CompuCell3D's ``get...DataAccessorPtr()`` object: ``get(cell.extraAttribPtr)`` gives the
+    plugin's per-cell data view (``data_cls(term, cell id)``)."""
+
+    def __init__(self, term, data_cls):
+        self._t = term
+        self._cls = data_cls
+
+    def get(self, extra_attrib_ptr):
+        return self._cls(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
+
+
 class VectorContactTerm:
     """Python side shared by the three terms: the plugin's neighbourhood (offsets, distances,
     flat table), the per-cell vectors, re-packing the kernel parameters when an array is

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import CLUSTER, TYPE
-from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
 # eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
@@ -183,7 +183,7 @@ class ContactLocalProductPlugin:
         self._t.K[b, a] = float(energy)
 
     def getContactProductDataAccessorPtr(self):
-        return _Accessor(self._t)
+        return DataAccessor(self._t, ContactLocalProductData)
 
 
 class ContactLocalProductData:
@@ -199,18 +199,3 @@ class ContactLocalProductData:
     @jVec.setter
     def jVec(self, vec):
         self._t.repack(self._t.vec.assign(self._c, list(vec)))
-
-
-class _Accessor:
-    def __init__(self, term):
-        self._t = term
-
-    def get(self, extra_attrib_ptr):
-        return ContactLocalProductData(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
-
-
-def get_plugin(sim):
-    for t in getattr(sim, "terms", ()):
-        if isinstance(t, ContactLocalProductTerm):
-            return t.plugin
-    return None

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import CLUSTER, TYPE
-from cpm.energy.cell_vectors import VectorContactTerm, cell_id
+from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm
 from cpm.kernels.jit import hot, term
 from cpm.neighbors import interior, neighbor_at
 
@@ -116,7 +116,7 @@ class ContactMultiCadPlugin:
         return f"<ContactMultiCadPlugin cadherins={self._t.cadherins}>"
 
     def getContactMultiCadDataAccessorPtr(self):
-        return _Accessor(self._t)
+        return DataAccessor(self._t, ContactMultiCadData)
 
     def setContactEnergy(self, typeName1, typeName2, energy):
         """Sets the type contact energy E of two types (by name), symmetrically."""
@@ -152,18 +152,3 @@ class ContactMultiCadData:
     @jVec.setter
     def jVec(self, vec):
         self._t.repack(self._t.vec.assign(self._c, list(vec)))
-
-
-class _Accessor:
-    def __init__(self, term):
-        self._t = term
-
-    def get(self, extra_attrib_ptr):
-        return ContactMultiCadData(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
-
-
-def get_plugin(sim):
-    for t in getattr(sim, "terms", ()):
-        if isinstance(t, ContactMultiCadTerm):
-            return t.plugin
-    return None
