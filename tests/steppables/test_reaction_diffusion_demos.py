@@ -13,18 +13,13 @@ site and step; in max norm a difference (e_F, e_H) grows per step by at most
 |2 − 4D − F²| + 4D + 1 ≤ 3 (F² ≤ 4 here) for F and 1 + 0.08 for H, so after t steps
 |Δ| ≤ Σ_k 3^k · 8 · 2^-24 · max|c| ≤ 3^(t+1) · 8 · 2^-24 · max|c|.
 """
-import io
-import os
-import subprocess
-import tarfile
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from cpm.cli import main as cli
+from tests import cc3d_source
 
-CC3D_SOURCE = Path(os.environ.get("CPM_CC3D_SOURCE", "/work/.mirror/CompuCell3D+CompuCell3D/repo"))
 DEMOS = "CompuCell3D/core/Demos"
 VALIDATE = {   # project -> None (validates) or what cpm validate reports instead
     "Models/FitzHughNagumo/FitzHughNagumo.cc3d": None,
@@ -54,18 +49,8 @@ RUN = ["Models/FitzHughNagumo/FitzHughNagumo.cc3d",
 
 @pytest.fixture(scope="module")
 def demos(tmp_path_factory):
-    if not CC3D_SOURCE.exists():
-        pytest.skip(f"CompuCell3D's source is not at {CC3D_SOURCE} (set CPM_CC3D_SOURCE)")
     parts = sorted({"/".join(p.split("/")[:2]) for p in VALIDATE})
-    try:
-        data = subprocess.run(["git", "-C", str(CC3D_SOURCE), "archive", "HEAD"] + [f"{DEMOS}/{p}" for p in parts],
-                              check=True, capture_output=True).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        pytest.skip(f"cannot read the demos from {CC3D_SOURCE}: {e}")
-    dest = tmp_path_factory.mktemp("rd_demos")
-    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
-        tar.extractall(dest)
-    return dest / DEMOS
+    return cc3d_source.extract([f"{DEMOS}/{p}" for p in parts], tmp_path_factory.mktemp("rd_demos")) / DEMOS
 
 
 @pytest.mark.parametrize("project", sorted(VALIDATE))

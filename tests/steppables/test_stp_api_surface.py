@@ -1,24 +1,18 @@
 """Every public method CompuCell3D's SteppableBasePy has either works here or raises
 NotImplementedError naming the feature (never a bare "no attribute"); the small helpers."""
 import ast
-import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from steppables import SteppableBasePy, run_steppables
+from tests import cc3d_source
 from tests.steppables.stp_helpers import small_sim
 
-MIRROR = Path("/work/.mirror/CompuCell3D+CompuCell3D/repo")
 
 
 def _cc3d_steppable_methods():
-    try:
-        src = subprocess.run(["git", "-C", str(MIRROR), "show", "HEAD:cc3d/core/PySteppables.py"],
-                             capture_output=True, text=True, check=True).stdout
-    except (OSError, subprocess.CalledProcessError):
-        pytest.skip("CompuCell3D's source is not available here")
+    src = cc3d_source.read_text("cc3d/core/PySteppables.py")
     for n in ast.parse(src).body:
         if isinstance(n, ast.ClassDef) and n.name == "SteppableBasePy":
             return {m.name for m in n.body if isinstance(m, ast.FunctionDef) and not m.name.startswith("_")}

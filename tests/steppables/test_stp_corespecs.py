@@ -2,11 +2,7 @@
 the equivalent hand-written CC3DML, CompuCell3D's defaults and checks, register_specs and run,
 steering through ``self.specs``, the bundled example, and CompuCell3D's PyCoreSpecs demos."""
 import dataclasses
-import io
 import json
-import os
-import subprocess
-import tarfile
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +10,7 @@ import pytest
 
 from cc3dml.parse import parse_element, parse_xml_string
 from cpm.cli import main as cli
+from tests import cc3d_source
 from steppables import corespecs as cs
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -600,7 +597,6 @@ def test_cellsort_specs_example_runs(tmp_path):
 
 
 # ------------------------------------------------------------------ CompuCell3D's PyCoreSpecs demos
-CC3D_SOURCE = Path(os.environ.get("CPM_CC3D_SOURCE", "/work/.mirror/CompuCell3D+CompuCell3D/repo"))
 DEMOS = "CompuCell3D/core/Demos/PyCoreSpecs"
 # demo -> None (validates) or the not-implemented features cpm validate reports
 DEMO_EXPECTED = {
@@ -617,17 +613,7 @@ DEMO_EXPECTED = {
 
 @pytest.fixture(scope="module")
 def demos(tmp_path_factory):
-    if not CC3D_SOURCE.exists():
-        pytest.skip(f"CompuCell3D's source is not at {CC3D_SOURCE} (set CPM_CC3D_SOURCE)")
-    try:
-        data = subprocess.run(["git", "-C", str(CC3D_SOURCE), "archive", "HEAD", DEMOS], check=True,
-                              capture_output=True).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        pytest.skip(f"cannot read the demos from {CC3D_SOURCE}: {e}")
-    dest = tmp_path_factory.mktemp("cc3d_demos")
-    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
-        tar.extractall(dest)
-    return dest / DEMOS
+    return cc3d_source.extract([DEMOS], tmp_path_factory.mktemp("cc3d_demos")) / DEMOS
 
 
 @pytest.mark.parametrize("demo", sorted(DEMO_EXPECTED))

@@ -1,12 +1,7 @@
 """ImplicitMotility from Python: the CellG attributes lambdaMotility and biasVecX/Y/Z, where the
 BiasVectorSteppable runs in the MCS, XML steering of both, and CompuCell3D's Motility demos."""
-import io
 import json
 import math
-import os
-import subprocess
-import tarfile
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +9,7 @@ import pytest
 from cc3dml import parse_xml_string
 from cpm.cells import BIAS_VEC_X, BIAS_VEC_Y, LAMBDA_MOTILITY
 from cpm.cli import main as cli
+from tests import cc3d_source
 from cpm.simulation import Simulation
 from steppables import SteppableBasePy, run_steppables
 from steppables.cells import WRITABLE
@@ -111,23 +107,12 @@ def test_xml_steering_of_both():
 
 
 # ------------------------------------------------------------------ CompuCell3D's Motility demos
-CC3D_SOURCE = Path(os.environ.get("CPM_CC3D_SOURCE", "/work/.mirror/CompuCell3D+CompuCell3D/repo"))
 DEMOS = "CompuCell3D/core/Demos/PluginDemos/Motility"
 
 
 @pytest.fixture(scope="module")
 def demos(tmp_path_factory):
-    if not CC3D_SOURCE.exists():
-        pytest.skip(f"CompuCell3D's source is not at {CC3D_SOURCE} (set CPM_CC3D_SOURCE)")
-    try:
-        data = subprocess.run(["git", "-C", str(CC3D_SOURCE), "archive", "HEAD", DEMOS], check=True,
-                              capture_output=True).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        pytest.skip(f"cannot read the demos from {CC3D_SOURCE}: {e}")
-    dest = tmp_path_factory.mktemp("cc3d_motility")
-    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
-        tar.extractall(dest)
-    return dest / DEMOS
+    return cc3d_source.extract([DEMOS], tmp_path_factory.mktemp("cc3d_motility")) / DEMOS
 
 
 @pytest.mark.parametrize("demo", ["Motility2D", "Motility3D"])

@@ -36,8 +36,9 @@ from numba import njit
 
 from cpm.neighbors import neighbor_index, offsets, order_for_distance
 from cpm.rng import KNUTH_STATE_SIZE, knuth_integer, knuth_new, knuth_ratio, knuth_seed
+from tests.conftest import CONFORMANCE
 
-CONF = "/work/shared/cc3d-conformance"
+CONF = str(CONFORMANCE)
 
 # scenes whose initial lattice comes from a PIF alone and whose Potts step is the plain
 # square-lattice Metropolis; the first three are the ones the brief requires.
@@ -80,6 +81,8 @@ def _text(el, default=None):
 
 def load_scene(name):
     root_dir = os.path.join(CONF, name)
+    if not os.path.isdir(root_dir):
+        pytest.skip(f"conformance scene not found at {root_dir}")
     xml_files = sorted(glob.glob(os.path.join(root_dir, "Simulation", "*.xml")))
     assert len(xml_files) == 1, xml_files
     root = ET.parse(xml_files[0]).getroot()
