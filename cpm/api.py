@@ -86,23 +86,27 @@ class ProgressBar:
 
 
 def run(sim: Simulation, steps: Optional[int] = None, out: Optional[str] = None, steppables=(),
-        progress=None, snapshot_every: int = 0, runner: Optional[Runner] = None):
+        progress=None, snapshot_every: int = 0, runner: Optional[Runner] = None, png_every: int = 0):
+    """``snapshot_every``: record a frame (cpm/io/frames.py) every N MCS and at the end;
+    ``png_every``: a PNG of the cell field every N MCS (``snapshots/``)."""
     from cpm.io import outputs
     if out:
         outputs.ensure_dir(out)
         sim.output_dir = out
-    snap = None
-    if out and snapshot_every:
-        snapdir = outputs.ensure_dir(os.path.join(out, "snapshots"))
-        snap = lambda mcs: outputs.render_field(sim, os.path.join(snapdir, f"field_{mcs:07d}.png"),
-                                                title=f"MCS {mcs}")
+    snap, every = None, 0
+    if out and (snapshot_every or png_every):
+        from cpm.io.frames import Snapshots
+        snap = Snapshots(sim, out, snapshot_every, png_every)
+        every = snap.every
     r = runner or Runner(sim, steppables, steps=steps, progress=progress,
-                         snapshot_every=snapshot_every, snapshot=snap)
+                         snapshot_every=every, snapshot=snap)
     if runner is not None:
-        r.progress, r.snapshot_every, r.snapshot = progress, snapshot_every, snap
+        r.progress, r.snapshot_every, r.snapshot = progress, every, snap
         if steps is not None:
             r.steps = int(steps)
     result = r.run()
+    if snap is not None:
+        snap.finish(result.mcs)
     return result
 
 

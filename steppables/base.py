@@ -775,7 +775,7 @@ class SteppableBasePy(SteppablePy):
     @staticmethod
     def request_screenshot(mcs, screenshot_label):
         _setup.warn_once("screenshot", "request_screenshot: screenshots need CompuCell3D's renderer; ignored "
-                                       "(cpm run --snapshot-every N writes field PNGs)")
+                                       "(cpm run --png-every N writes field PNGs)")
 
     # ------------------------------------------------------------------ files
     def open_file(self, abs_path, mode="w", **kwds):

@@ -48,7 +48,7 @@ class CC3DCaller:
         opts = pg.cpm_options
         opts.out = None if self.output_dir is None else str(self.output_dir)
         if opts.out and self.screenshot_output_frequency:
-            opts.snapshot_every = int(self.screenshot_output_frequency)
+            opts.png_every = int(self.screenshot_output_frequency)
         if self.output_frequency:
             setup.warn_once("output_frequency", "CC3DCaller output_frequency: CompuCell3D's lattice data files "
                                                 "are not written by cpm (summary.json, cells.csv and field.png are, "

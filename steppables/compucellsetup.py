@@ -39,7 +39,8 @@ class RunOptions:
     out: Optional[str] = None              # write the run folder here (None: no run-folder outputs)
     progress: bool = False
     quiet: bool = True
-    snapshot_every: int = 0
+    snapshot_every: int = 0                # frames (cpm/io/frames.py) every N MCS
+    png_every: int = 0                     # PNGs of the cell field every N MCS
 
 
 #: defaults for runs started from a script (``cpm exec`` sets them from its options)
@@ -319,7 +320,8 @@ def run():
             runner.stop_simulation()
         runner.steer_callbacks.append(session.steering)
         progress = api.ProgressBar() if opts.progress and not opts.quiet else None
-        pg.result = api.run(sim, out=out, progress=progress, snapshot_every=opts.snapshot_every, runner=runner)
+        pg.result = api.run(sim, out=out, progress=progress, snapshot_every=opts.snapshot_every, runner=runner,
+                            png_every=opts.png_every)
     except BaseException as e:
         pg.result = runner.result
         pg.error = (e, stage or _where(runner) or "the simulation (engine or steering)")

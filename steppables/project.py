@@ -148,7 +148,8 @@ def run_project(path, args, out) -> int:
 
     opts = setup.RunOptions(sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
                             steps=args.steps, out=out, progress=not args.quiet, quiet=args.quiet,
-                            snapshot_every=args.snapshot_every or 0)
+                            snapshot_every=args.snapshot_every or 0,
+                            png_every=getattr(args, "png_every", 0) or 0)
     t0 = time.perf_counter()
     with aliases():
         setup.resetGlobals()

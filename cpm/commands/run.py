@@ -15,7 +15,9 @@ def add_arguments(p):
                         "same dynamics in distribution, cost proportional to the cell boundaries")
     p.add_argument("--cc3d-version", help="CompuCell3D semantics to apply (default: the project's version)")
     p.add_argument("--out", help="output folder (default: ./out/<model name>)")
-    p.add_argument("--snapshot-every", type=int, default=0, metavar="N", help="write a PNG every N MCS")
+    p.add_argument("--snapshot-every", type=int, default=0, metavar="N",
+                   help="record a frame every N MCS and at the end (frames/, for cpm view, movie, export)")
+    p.add_argument("--png-every", type=int, default=0, metavar="N", help="write a PNG every N MCS (snapshots/)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
 
 
@@ -50,7 +52,8 @@ def main(args) -> int:
     sim = api.simulation(model, sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
                          output_dir=out)
     progress = None if args.quiet else api.ProgressBar()
-    result = api.run(sim, steps=args.steps, out=out, progress=progress, snapshot_every=args.snapshot_every)
+    result = api.run(sim, steps=args.steps, out=out, progress=progress, snapshot_every=args.snapshot_every,
+                     png_every=args.png_every)
     summary = api.write_outputs(sim, result, out)
     if not args.quiet:
         print_summary(summary, out, time.perf_counter() - t0)

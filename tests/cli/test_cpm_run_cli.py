@@ -77,7 +77,7 @@ def test_validate_project_whose_xml_is_built_in_python(tmp_path):
 
 def test_run_options_progress_snapshots_and_version_override(tmp_path):
     p = cpm("run", MODEL, "--steps", "6", "--out", tmp_path, "--seed", "2", "--sampler", "exact",
-            "--cc3d-version", "3.6.1", "--snapshot-every", "3")
+            "--cc3d-version", "3.6.1", "--png-every", "3")
     assert p.returncode == 0, p.stderr
     assert "[##############################] 6/6 MCS" in p.stderr and "MCS/s" in p.stderr   # the final bar
     s = json.loads((tmp_path / "summary.json").read_text())
