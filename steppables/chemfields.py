@@ -9,6 +9,37 @@ cell field.  An unknown name raises KeyError, as CompuCell3D.  ``CompuCell.getCo
 """
 from __future__ import annotations
 
+import numpy as np
+
+from .field import Dim3D
+
+
+class ConcentrationField(np.ndarray):
+    """A numpy view of one field's lattice part, ``[x, y, z]`` (float32), with CompuCell3D's
+    ``Field3D<float>`` accessors ``get(pt)``, ``set(pt, value)`` and ``getDim()``."""
+
+    def get(self, pt):
+        return float(self[int(pt.x), int(pt.y), int(pt.z)])
+
+    def set(self, pt, value):
+        self[int(pt.x), int(pt.y), int(pt.z)] = value
+
+    def getDim(self):
+        return Dim3D(*self.shape[:3])
+
+    def __reduce__(self):                  # pickling/copying gives a plain array
+        return np.asarray(self).copy().__reduce__()
+
+
+def field_view(fields, name) -> ConcentrationField:
+    """The engine's view of field ``name`` with CompuCell3D's accessors; one object per field and
+    simulation, so ``self.field.FGF is self.field.FGF``."""
+    cache = fields.__dict__.setdefault("_facades", {})
+    v = cache.get(name)
+    if v is None:
+        v = cache[name] = fields.view(name).view(ConcentrationField)
+    return v
+
 
 class FieldFetcher:
     def __init__(self, session):
@@ -22,7 +53,7 @@ class FieldFetcher:
             return session.cell_field
         fields = session.sim.fields
         if item in fields:
-            return fields.view(item)
+            return field_view(fields, item)
         from .extra_fields import lookup
         extra = lookup(item)                   # create_scalar_field_py & co.
         if extra is not None:
@@ -42,4 +73,4 @@ class FieldFetcher:
 def concentration_field(session, name):
     """CompuCell3D's ``CompuCell.getConcentrationField``: the field's view, or None."""
     fields = session.sim.fields
-    return fields.view(name) if name in fields else None
+    return field_view(fields, name) if name in fields else None

@@ -9,29 +9,13 @@ site (x, y, z) of field ``i`` at ``storage[i, (x + 1) + NX * ((y + 1) + NY * (z 
 built, and never replaced: energy kernels (Chemotaxis) hold it as a runtime parameter,
 and steppables get numpy views of it (``view(name)``: shape (nx, ny, nz), indexed
 ``[x, y, z]``, slices included), so a write from Python is what the next attempt reads.
+CompuCell3D's ``Field3D`` accessors on those views live in the steppable layer
+(steppables/chemfields.py), not here.
 A simulation without fields has an empty storage and costs nothing.
 """
 from __future__ import annotations
 
 import numpy as np
-
-
-class ConcentrationField(np.ndarray):
-    """A numpy view of one field's lattice part, ``[x, y, z]`` (float32), with CompuCell3D's
-    ``Field3D<float>`` accessors ``get(pt)``, ``set(pt, value)`` and ``getDim()``."""
-
-    def get(self, pt):
-        return float(self[int(pt.x), int(pt.y), int(pt.z)])
-
-    def set(self, pt, value):
-        self[int(pt.x), int(pt.y), int(pt.z)] = value
-
-    def getDim(self):
-        from steppables.field import Dim3D
-        return Dim3D(*self.shape[:3])
-
-    def __reduce__(self):                  # pickling/copying gives a plain array
-        return np.asarray(self).copy().__reduce__()
 
 
 class ChemicalFields:
@@ -45,7 +29,7 @@ class ChemicalFields:
             raise ValueError(f"chemical field names must be unique, got {self.names}")
         self.index = {n: i for i, n in enumerate(self.names)}
         self.storage = np.zeros((len(self.names), self.n_padded if self.names else 0), dtype=np.float32)
-        self._views: dict[str, ConcentrationField] = {}
+        self._views: dict[str, np.ndarray] = {}
 
     def __contains__(self, name) -> bool:
         return name in self.index
@@ -57,13 +41,14 @@ class ChemicalFields:
         """(NX, NY, NZ) view of field ``name`` including the ghost layer (x, y, z shifted by 1)."""
         return self.storage[self.index[name]].reshape(self.padded_dims, order="F")
 
-    def view(self, name) -> ConcentrationField:
-        """(nx, ny, nz) view of the lattice part of field ``name`` (no copy)."""
+    def view(self, name) -> np.ndarray:
+        """(nx, ny, nz) view of the lattice part of field ``name`` (no copy; steppables wrap it
+        in CompuCell3D's Field3D accessors, steppables.chemfields.ConcentrationField)."""
         v = self._views.get(name)
         if v is None:
             if name not in self.index:
                 raise KeyError(name)
-            v = self.padded(name)[1:-1, 1:-1, 1:-1].view(ConcentrationField)
+            v = self.padded(name)[1:-1, 1:-1, 1:-1]
             self._views[name] = v
         return v
 
