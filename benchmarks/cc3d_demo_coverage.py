@@ -51,7 +51,7 @@ def main(argv=None) -> int:
     rows = []
     for i, p in enumerate(projects, 1):
         try:
-            r = subprocess.run([sys.executable, "-m", "cpm.cli", "validate", str(p)], capture_output=True,
+            r = subprocess.run([sys.executable, "-m", "cpm.cli", "validate", "--exec", str(p)], capture_output=True,
                                text=True, timeout=a.timeout, cwd="/tmp")
             ok, out = r.returncode == 0, r.stdout + r.stderr
         except subprocess.TimeoutExpired:

@@ -26,25 +26,63 @@ def element_children(el: Any) -> list:
     return [c for c in el if is_element(c)]
 
 
+def _own_step(node: Any) -> Optional[str]:
+    """The step of ``node`` that needs no look at its siblings (Plugin/Steppable by name), else None."""
+    tag = node.tag
+    if tag == "Plugin" and node.get("Name") is not None:
+        return f"{tag}[@Name='{node.get('Name')}']"
+    if tag == "Steppable" and node.get("Type") is not None:
+        return f"{tag}[@Type='{node.get('Type')}']"
+    return None
+
+
+class XPaths:
+    """Readable element paths, ``/CompuCell3D/Plugin[@Name='Contact']/Energy[3]``, with each
+    parent's children indexed once: a report of n problems costs O(n x depth), not O(n x siblings).
+
+    Holds the elements it has seen (lxml keeps one proxy per node while it is referenced, so the
+    dict keys stay valid); one instance per parse, dropped with it."""
+
+    def __init__(self) -> None:
+        self._steps: dict[Any, str] = {}
+
+    def _index(self, parent: Any) -> None:
+        kids = element_children(parent)
+        count: dict[str, int] = {}
+        for c in kids:
+            count[c.tag] = count.get(c.tag, 0) + 1
+        seen: dict[str, int] = {}
+        for c in kids:
+            seen[c.tag] = k = seen.get(c.tag, 0) + 1
+            step = _own_step(c)
+            if step is None:
+                step = f"{c.tag}[{k}]" if count[c.tag] > 1 else c.tag
+            self._steps[c] = step
+
+    def step(self, node: Any) -> str:
+        step = self._steps.get(node)
+        if step is None:
+            parent = node.getparent()
+            if parent is None or not is_element(parent):
+                step = _own_step(node) or node.tag
+                self._steps[node] = step
+            else:
+                self._index(parent)
+                step = self._steps[node]
+        return step
+
+    def __call__(self, el: Any) -> str:
+        parts = []
+        node = el
+        while node is not None and is_element(node):
+            parts.append(self.step(node))
+            node = node.getparent()
+        return "/" + "/".join(reversed(parts))
+
+
 def xpath_of(el: Any) -> str:
-    """Readable path: ``/CompuCell3D/Plugin[@Name='Contact']/Energy[3]``."""
-    parts = []
-    node = el
-    while node is not None and is_element(node):
-        tag = node.tag
-        parent = node.getparent()
-        step = tag
-        if tag == "Plugin" and node.get("Name") is not None:
-            step = f"{tag}[@Name='{node.get('Name')}']"
-        elif tag == "Steppable" and node.get("Type") is not None:
-            step = f"{tag}[@Type='{node.get('Type')}']"
-        elif parent is not None:
-            same = [c for c in parent if is_element(c) and c.tag == tag]
-            if len(same) > 1:
-                step = f"{tag}[{same.index(node) + 1}]"
-        parts.append(step)
-        node = parent
-    return "/" + "/".join(reversed(parts))
+    """Readable path of one element (see :class:`XPaths`; use one XPaths for many elements)."""
+    return XPaths()(el)
 
 
 class ParseContext:
@@ -59,11 +97,12 @@ class ParseContext:
         self.dim: Optional[tuple[int, int, int]] = None
         self.declared: list[str] = []            # canonical plugin names seen so far, XML order
         self.extra: dict[str, Any] = {}          # parser-to-parser notes
+        self.xpath = XPaths()                    # element paths for messages, siblings indexed once
 
     # ------------------------------------------------------------------ locations
     def src(self, el: Any) -> Source:
         line = getattr(el, "sourceline", None)
-        return Source(self.source_file, line, xpath_of(el))
+        return Source(self.source_file, line, self.xpath(el))
 
     def error(self, el: Any, message: str, hint: Optional[str] = None) -> None:
         self.diag.error(self.src(el), message, hint)

@@ -19,47 +19,15 @@ up in ``ModelSpec.warnings`` (and on ``ModelErrors.warnings`` when loading fails
 """
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass
-from typing import Any, Iterable, Optional
+from typing import Any, Optional
+
+from cpm.model.names import did_you_mean, suggest  # noqa: F401  (re-exported for the parsers)
 
 from .spec import Source
 
 ERROR = "error"
 NOT_IMPLEMENTED = "not_implemented"
-
-
-def suggest(name: str, candidates: Iterable[str], n: int = 3, cutoff: float = 0.6) -> list[str]:
-    """Close matches of ``name`` among ``candidates`` (case-insensitive), best first.
-
-    Only matches nearly as good as the best one are kept, so a clear typo gets one answer.
-    """
-    cands = [c for c in dict.fromkeys(candidates) if c is not None]
-    if not name or not cands:
-        return []
-    key = name.lower()
-    scored = []
-    for c in cands:
-        r = difflib.SequenceMatcher(None, key, c.lower()).ratio()
-        if r >= cutoff:
-            scored.append((r, c))
-    if not scored:
-        return []
-    scored.sort(key=lambda t: -t[0])
-    best = scored[0][0]
-    return [c for r, c in scored if r >= best - 0.08][:n]
-
-
-def did_you_mean(name: str, candidates: Iterable[str], what: str = "") -> Optional[str]:
-    """A hint string ``did you mean 'X'?`` or, failing that, the list of valid names."""
-    cands = list(dict.fromkeys(candidates))
-    hits = suggest(name, cands)
-    if hits:
-        return "did you mean " + " or ".join(f"'{h}'" for h in hits) + "?"
-    if cands and len(cands) <= 12:
-        label = f"known {what}: " if what else "expected one of: "
-        return label + ", ".join(cands)
-    return None
 
 
 def format_location(file: Optional[str], line: Optional[int], xpath: str) -> str:
@@ -151,6 +119,7 @@ class Diagnostics:
     def __init__(self) -> None:
         self.errors: list[ModelError] = []
         self.warnings: list[str] = []
+        self._warned: set[str] = set()          # the warnings already given (each is kept once)
         self._dropped = 0
 
     def _add(self, err: ModelError) -> ModelError:
@@ -185,7 +154,16 @@ class Diagnostics:
         s = f"{format_location(f, l, x)}: {message}" if src is not None else message
         if hint:
             s += f" (hint: {hint})"
-        if s not in self.warnings:
+        self.add_warning(s)
+
+    def warn_at(self, file: Optional[str], line: Optional[int], xpath: str, message: str,
+                hint: Optional[str] = None) -> None:
+        self.warn(Source(file, line, xpath), message, hint)
+
+    def add_warning(self, s: str) -> None:
+        """Keep an already formatted warning, once (a set, so n warnings cost O(n))."""
+        if s not in self._warned:
+            self._warned.add(s)
             self.warnings.append(s)
 
     @property

@@ -22,6 +22,7 @@ from typing import Any, Optional, Union
 
 from .context import ParseContext, element_children, is_element, xpath_of
 from .errors import Diagnostics, ModelError, ModelErrors, did_you_mean
+from .memory import check_model as check_memory
 from .plugins import registry
 from .plugins.base import PLUGIN, ROLE_INITIALIZER, STEPPABLE
 from .potts import parse_metadata, parse_potts
@@ -105,8 +106,10 @@ def parse_element(root: Any, base_dir: Optional[str] = None, source_file: Option
         diag.error(None, f"cc3d_version '{version}' is not a version number like 4.8.0")
     if project is not None:
         for w in project.warnings:
-            diag.warnings.append(w)
+            diag.add_warning(w)
     spec = _build(root, diag, source_file, base_dir, version, project)
+    if spec is not None:
+        check_memory(spec, diag)          # refuse a lattice the machine cannot hold, before any allocation
     diag.errors.sort(key=lambda e: (e.file != source_file, e.file or "", e.line or 0))
     if diag.errors:
         if spec is not None and allow_not_implemented and all(e.is_not_implemented for e in diag.errors):
@@ -170,7 +173,7 @@ def _build(root: Any, diag: Diagnostics, source_file: Optional[str], base_dir: O
         return None
     for n in entity_nodes(root):
         parent = n.getparent()
-        diag.error(Source(source_file, n.sourceline, xpath_of(parent) if parent is not None else ""),
+        diag.error(Source(source_file, n.sourceline, ctx.xpath(parent) if parent is not None else ""),
                    f"XML entity reference &{n.name}; is not expanded (entities are not supported)",
                    "write the value itself instead of an entity")
 

@@ -14,6 +14,7 @@ from typing import Optional
 
 from .context import ParseContext, xpath_of
 from .errors import Diagnostics
+from .filerefs import check_inside
 from .spec import ProjectSpec, ResourceSpec, Source
 from .xmlsafe import entity_nodes, parse_bytes
 
@@ -52,7 +53,7 @@ def read_project(path: str, diag: Diagnostics) -> Optional[ProjectSpec]:
         return None
     ctx = ParseContext(diag, path, folder)
     for n in entity_nodes(root):
-        diag.error(Source(path, n.sourceline, xpath_of(n.getparent())),
+        diag.error(Source(path, n.sourceline, ctx.xpath(n.getparent())),
                    f"XML entity reference &{n.name}; is not expanded (entities are not supported)")
     if root.tag != "Simulation":
         hint = "this looks like CC3DML: load it as a model (.xml)" if root.tag == "CompuCell3D" else None
@@ -74,17 +75,24 @@ def read_project(path: str, diag: Diagnostics) -> Optional[ProjectSpec]:
     x = ctx.first(root, "XMLScript")
     if x is not None:
         spec.xml_script = resolve(x)
-        if spec.xml_script and not os.path.isfile(spec.xml_script):
-            ctx.error(x, f"XMLScript not found: {spec.xml_script}")
+        if spec.xml_script:
+            check_inside(ctx, x, "XMLScript", spec.xml_script, folder)
+            if not os.path.isfile(spec.xml_script):
+                ctx.error(x, f"XMLScript not found: {spec.xml_script}")
     p = ctx.first(root, "PythonScript")
     if p is not None:
         spec.python_script = resolve(p)
-        if spec.python_script and not os.path.isfile(spec.python_script):
-            ctx.warn(p, f"PythonScript not found: {spec.python_script}")
+        if spec.python_script:
+            if not check_inside(ctx, p, "PythonScript", spec.python_script, folder):
+                ctx.warn(p, "cpm validate does not run a project's Python unless asked (--exec); "
+                            "cpm run would run this script from outside the project folder")
+            if not os.path.isfile(spec.python_script):
+                ctx.warn(p, f"PythonScript not found: {spec.python_script}")
     for r in ctx.children(root, "Resource"):
         rp = resolve(r)
         if rp is None:
             continue
+        check_inside(ctx, r, "Resource", rp, folder)
         copy = (r.get("Copy") or "").strip().lower() not in ("no", "false", "0")
         spec.resources.append(rp)
         spec.resource_specs.append(ResourceSpec(rp, r.get("Type"), r.get("Module"), r.get("Origin"), copy))
@@ -93,6 +101,8 @@ def read_project(path: str, diag: Diagnostics) -> Optional[ProjectSpec]:
     f = ctx.first(root, "PIFFile")
     if f is not None:
         spec.pif_file = resolve(f)
+        if spec.pif_file:
+            check_inside(ctx, f, "PIFFile", spec.pif_file, folder)
     for tag in ("ParameterScan", "SerializeSimulation", "RestartSimulation"):
         e = ctx.first(root, tag)
         if e is not None:

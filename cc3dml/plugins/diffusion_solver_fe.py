@@ -157,6 +157,7 @@ def _resolve_path(ctx, name: str) -> str:
 
 
 def _read_file(ctx, el, fs: DiffusionFieldSpec) -> None:
+    from ..filerefs import check_inside
     from cpm.io.concentration import MAX_PROBLEMS, ConcentrationFileError, read_concentration_file
     name = _text(el)
     if not name:
@@ -164,23 +165,28 @@ def _read_file(ctx, el, fs: DiffusionFieldSpec) -> None:
         return
     path = _resolve_path(ctx, name)
     fs.concentration_file = path
+    quote = check_inside(ctx, el, "concentration file", path)
     if not os.path.isfile(path):
         ctx.error(el, f"concentration file not found: {path}",
                   "ConcentrationFileName is relative to the project folder (the .cc3d file's folder)")
         return
     try:
-        fs.initial_points = read_concentration_file(path, ctx.dim)
+        fs.initial_points = read_concentration_file(path, ctx.dim, quote=quote)
     except ConcentrationFileError as e:
+        if e.binary:
+            ctx.error(el, f"concentration file {path} is a binary file, not text",
+                      "one site per line: integer x y z, then the concentration")
+            return
         for ln, msg, hint in e.problems[:MAX_PROBLEMS]:
             ctx.diag.error_at(path, ln, f"ConcentrationFileName of field {fs.name}", msg, hint)
         if len(e.problems) > MAX_PROBLEMS:
             ctx.diag.error_at(path, None, "", f"... and {len(e.problems) - MAX_PROBLEMS} more bad lines")
     except OSError as e:
-        ctx.error(el, f"cannot read concentration file {path}: {e.strerror or e}")
+        ctx.error(el, f"cannot read concentration file {path}: {e.strerror or type(e).__name__}")
 
 
 def _expression(ctx, el, fs: DiffusionFieldSpec) -> None:
-    from .focal_point_plasticity import LawError, compile_law
+    from cpm.model.expr import LawError, compile_law
     text = _text(el)
     try:
         compile_law(text, builtins=("x", "y", "z"), where="InitialConcentrationExpression", example="x*y")

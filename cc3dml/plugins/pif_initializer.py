@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import os
 
+from cpm.io.excerpt import Excerpt
 from cpm.io.pif import PifError, read_pif
 
 from ..errors import did_you_mean
+from ..filerefs import check_inside
 from ..spec import PIFInitializerSpec
 from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser
 
@@ -38,6 +40,7 @@ def parse(el, ctx):
                           "would not find it", "use a path relative to the project folder")
     path = resolve(name, ctx.base_dir)
     src = ctx.src(el)
+    quote = check_inside(ctx, name_el, "PIF file", path)
     if not os.path.isfile(path):
         hint = None
         if ctx.base_dir:
@@ -48,18 +51,23 @@ def parse(el, ctx):
         ctx.error(name_el, f"PIF file not found: {path}", hint)
         return PIFInitializerSpec(path=path, source=src)
     try:
-        boxes = read_pif(path)
+        boxes = read_pif(path, quote=quote)
     except PifError as e:
+        if e.binary:
+            ctx.error(name_el, f"PIF file {path} is a binary file, not text",
+                      "a PIF file has lines 'cellId typeName xLow xHigh yLow yHigh zLow zHigh'")
+            return PIFInitializerSpec(path=path, source=src)
         for ln, msg in e.problems[:MAX_BOX_ERRORS]:
             ctx.diag.error_at(path, ln, "PIF", msg)
         if len(e.problems) > MAX_BOX_ERRORS:
             ctx.diag.error_at(path, None, "PIF", f"... and {len(e.problems) - MAX_BOX_ERRORS} more malformed lines")
         return PIFInitializerSpec(path=path, source=src)
     except OSError as e:
-        ctx.error(name_el, f"cannot read PIF file {path}: {e.strerror or e}")
+        ctx.error(name_el, f"cannot read PIF file {path}: {e.strerror or type(e).__name__}")
         return PIFInitializerSpec(path=path, source=src)
 
     problems = 0
+    excerpt = Excerpt(quote)
     dim = ctx.dim
     for b in boxes:
         msgs = []
@@ -78,8 +86,10 @@ def parse(el, ctx):
                                  f"({axis} must be in 0..{n - 1})", None))
         if ctx.has_celltype_plugin or ctx.types:
             if b.type_name not in ctx.types:
-                msgs.append((f"unknown cell type '{b.type_name}'",
-                             did_you_mean(b.type_name, ctx.types, "cell types")))
+                # the name is the file's content: quoted once (cpm.io.excerpt), then by line only
+                q = excerpt(b.type_name)
+                msgs.append((f"unknown cell type {q}" if q else "unknown cell type",
+                             did_you_mean(b.type_name, ctx.types, "cell types") if q else None))
         for msg, hint in msgs:
             problems += 1
             if problems <= MAX_BOX_ERRORS:

@@ -7,7 +7,8 @@ coordinates as ``short`` and the value as ``float`` with ``operator>>``; a malfo
 record makes its reader loop forever, and a coordinate outside the lattice writes
 outside the field.  Here every line must hold exactly four numbers (integer
 coordinates inside the lattice, a finite value); blank lines are skipped; every
-problem is reported with its line.  Pure Python/numpy (the front end reads the file
+problem is reported with its line, quoting at most one (truncated) line of the file
+(``cpm.io.excerpt``: the file name may point anywhere).  Pure Python/numpy (the front end reads the file
 when it parses the model, so ``cpm validate`` shows the problems).
 """
 from __future__ import annotations
@@ -18,6 +19,8 @@ from typing import Optional
 
 import numpy as np
 
+from cpm.io.excerpt import Excerpt, looks_binary
+
 _INT = re.compile(r"[+-]?\d+\Z")
 MAX_PROBLEMS = 20
 
@@ -25,9 +28,10 @@ MAX_PROBLEMS = 20
 class ConcentrationFileError(ValueError):
     """Problems of a concentration file: ``problems`` is a list of ``(line, message, hint)``."""
 
-    def __init__(self, path: str, problems: list):
+    def __init__(self, path: str, problems: list, binary: bool = False):
         self.path = path
         self.problems = problems
+        self.binary = binary               # the file is not text at all (one problem, nothing quoted)
         text = "\n".join(f"{path}:{ln}: {msg}" for ln, msg, _ in problems[:MAX_PROBLEMS])
         if len(problems) > MAX_PROBLEMS:
             text += f"\n... and {len(problems) - MAX_PROBLEMS} more"
@@ -42,11 +46,17 @@ def _value(tok: str) -> Optional[float]:
     return v if math.isfinite(v) else None
 
 
-def read_concentration_file(path: str, dims: Optional[tuple[int, int, int]] = None):
-    """``(xyz int64[n, 3], values float32[n])`` in file order; raises ConcentrationFileError."""
-    with open(path, "r", errors="replace") as f:
-        text = f.read()
-    lines = text.splitlines()
+def read_concentration_file(path: str, dims: Optional[tuple[int, int, int]] = None, quote: bool = True):
+    """``(xyz int64[n, 3], values float32[n])`` in file order; raises ConcentrationFileError.
+    ``quote``: the first problem may quote its line (truncated); False: no content at all."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if looks_binary(data):
+        raise ConcentrationFileError(path, [(1, "this is a binary file, not a concentration text file",
+                                             "one site per line: integer x y z, then the concentration")],
+                                     binary=True)
+    lines = data.decode("utf-8", errors="replace").splitlines()
+    excerpt = Excerpt(quote)
     problems: list = []
     xyz: list = []
     vals: list = []
@@ -56,17 +66,17 @@ def read_concentration_file(path: str, dims: Optional[tuple[int, int, int]] = No
             continue
         if len(toks) != 4:
             problems.append((ln, f"expected 4 numbers 'x y z value', found {len(toks)} field"
-                                 f"{'s' if len(toks) != 1 else ''}: {raw.strip()[:60]!r}",
+                                 f"{'s' if len(toks) != 1 else ''}" + excerpt.suffix(raw),
                              "one site per line: integer x y z, then the concentration"))
             continue
-        bad = [t for t in toks[:3] if not _INT.match(t)]
+        bad = [a for a, t in zip("xyz", toks[:3]) if not _INT.match(t)]
         if bad:
-            problems.append((ln, f"coordinate {bad[0]!r} is not an integer",
+            problems.append((ln, f"coordinate {bad[0]} is not an integer" + excerpt.suffix(raw, " in "),
                              "CompuCell3D reads x y z as integers"))
             continue
         v = _value(toks[3])
         if v is None:
-            problems.append((ln, f"concentration {toks[3]!r} is not a finite number", None))
+            problems.append((ln, "the concentration is not a finite number" + excerpt.suffix(raw, " in "), None))
             continue
         p = (int(toks[0]), int(toks[1]), int(toks[2]))
         if dims is not None:

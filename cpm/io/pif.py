@@ -9,7 +9,9 @@ Two formats, one box per line, ranges inclusive on both ends:
 
 Blank lines and comment lines (first non-blank character ``#``) are skipped.  The
 reader checks syntax only (field count, integers); checking boxes against the lattice
-and type names against the model is the caller's job (``cc3dml`` does it).
+and type names against the model is the caller's job (``cc3dml`` does it).  Messages
+quote at most one line of the file (truncated, ``cpm.io.excerpt``): a PIFName may point
+at any file.
 """
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ import os
 import re
 from dataclasses import dataclass
 from typing import Iterable, Optional, Union
+
+from cpm.io.excerpt import Excerpt, looks_binary
 
 _INT = re.compile(r"[+-]?\d+\Z")
 
@@ -51,9 +55,10 @@ class PifBox:
 class PifError(ValueError):
     """Malformed PIF lines; ``problems`` is a list of ``(line, message)``."""
 
-    def __init__(self, path: str, problems: list[tuple[int, str]]):
+    def __init__(self, path: str, problems: list[tuple[int, str]], binary: bool = False):
         self.path = path
         self.problems = problems
+        self.binary = binary               # the file is not text at all (one problem, nothing quoted)
         shown = problems[:20]
         text = "\n".join(f"{path}:{ln}: {msg}" for ln, msg in shown)
         if len(problems) > len(shown):
@@ -66,7 +71,10 @@ def _is_skipped(line: str) -> bool:
     return not s or s.startswith("#")
 
 
-def parse_pif_text(text: str, source: str = "<pif>") -> list[PifBox]:
+def parse_pif_text(text: str, source: str = "<pif>", quote: bool = True) -> list[PifBox]:
+    """Boxes of a PIF text; PifError lists every malformed line (``quote``: the first one's
+    content may be quoted, truncated; False: no content at all)."""
+    excerpt = Excerpt(quote)
     lines = text.splitlines()
     problems: list[tuple[int, str]] = []
     boxes: list[PifBox] = []
@@ -85,7 +93,7 @@ def parse_pif_text(text: str, source: str = "<pif>") -> list[PifBox]:
         layout = ("clusterId cellId typeName xLow xHigh yLow yHigh zLow zHigh" if clusters
                   else "cellId typeName xLow xHigh yLow yHigh zLow zHigh")
         if len(tok) != want:
-            problems.append((ln, f"expected {want} fields ({layout}), found {len(tok)}: {raw.strip()!r}"))
+            problems.append((ln, f"expected {want} fields ({layout}), found {len(tok)}" + excerpt.suffix(raw)))
             continue
         if clusters:
             int_fields = [tok[0], tok[1]] + tok[3:]
@@ -95,9 +103,9 @@ def parse_pif_text(text: str, source: str = "<pif>") -> list[PifBox]:
             int_fields = [tok[0]] + tok[2:]
             names = ["cellId", "xLow", "xHigh", "yLow", "yHigh", "zLow", "zHigh"]
             type_name = tok[1]
-        bad = [f"{n}={v!r}" for n, v in zip(names, int_fields) if not _INT.match(v)]
+        bad = [n for n, v in zip(names, int_fields) if not _INT.match(v)]
         if bad:
-            problems.append((ln, "not an integer: " + ", ".join(bad)))
+            problems.append((ln, "not an integer: " + ", ".join(bad) + excerpt.suffix(raw, " in ")))
             continue
         vals = [int(v) for v in int_fields]
         if clusters:
@@ -110,12 +118,16 @@ def parse_pif_text(text: str, source: str = "<pif>") -> list[PifBox]:
     return boxes
 
 
-def read_pif(path: Union[str, os.PathLike]) -> list[PifBox]:
-    """Read a PIF file; raises :class:`PifError` (all malformed lines) or OSError."""
+def read_pif(path: Union[str, os.PathLike], quote: bool = True) -> list[PifBox]:
+    """Read a PIF file; raises :class:`PifError` (all malformed lines; a binary file is one
+    problem, its content never quoted) or OSError."""
     path = os.fspath(path)
-    with open(path, "r", encoding="utf-8", errors="replace") as f:
-        text = f.read()
-    return parse_pif_text(text, path)
+    with open(path, "rb") as f:
+        data = f.read()
+    if looks_binary(data):
+        raise PifError(path, [(1, "this is a binary file, not a PIF text file "
+                                  "(lines 'cellId typeName xLow xHigh yLow yHigh zLow zHigh')")], binary=True)
+    return parse_pif_text(data.decode("utf-8", errors="replace"), path, quote)
 
 
 def write_pif(path: Union[str, os.PathLike], boxes: Iterable[PifBox], clusters: Optional[bool] = None) -> None:

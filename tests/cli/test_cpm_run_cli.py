@@ -58,10 +58,10 @@ def test_malformed_xml_reports_line(tmp_path):
 
 
 def test_validate_project_whose_xml_is_built_in_python(tmp_path):
-    """The main script is exec'd up to CompuCellSetup.run() (nothing runs); its XML is checked."""
+    """With --exec the main script is exec'd up to CompuCellSetup.run() (nothing runs); its XML is checked."""
     import shutil
     proj = ROOT / "models" / "cellsort_python"
-    p = cpm("validate", proj / "cellsort_python.cc3d")
+    p = cpm("validate", "--exec", proj / "cellsort_python.cc3d")
     assert p.returncode == 0, p.stderr
     assert "lattice 80x80x1" in p.stdout and "Contact" in p.stdout
     bad = tmp_path / "proj"
@@ -70,7 +70,7 @@ def test_validate_project_whose_xml_is_built_in_python(tmp_path):
     text = script.read_text()
     assert '"Dimensions", {"x": 80' in text
     script.write_text(text.replace('"Dimensions", {"x": 80', '"Dimensions", {"x": -80'))
-    p = cpm("validate", bad / "cellsort_python.cc3d")
+    p = cpm("validate", "--exec", bad / "cellsort_python.cc3d")
     assert p.returncode == 1 and "Traceback" not in p.stderr
     assert "Dimensions" in p.stderr and f"{script}:" in p.stderr       # the script that built the XML
 

@@ -146,10 +146,10 @@ def test_concentration_file_problems_point_at_the_file_line(tmp_path):
     assert msgs == [
         f"{p}:2: ConcentrationFileName of field F: expected 4 numbers 'x y z value', found 3 fields: '1 0 0' "
         "(hint: one site per line: integer x y z, then the concentration)",
-        f"{p}:3: ConcentrationFileName of field F: coordinate '1.5' is not an integer "
+        f"{p}:3: ConcentrationFileName of field F: coordinate x is not an integer "      # one line quoted, no more
         "(hint: CompuCell3D reads x y z as integers)",
         f"{p}:4: ConcentrationFileName of field F: site outside the lattice: x=30 (0..19)",
-        f"{p}:5: ConcentrationFileName of field F: concentration 'nan' is not a finite number"]
+        f"{p}:5: ConcentrationFileName of field F: the concentration is not a finite number"]
     assert "concentration file not found" in one_error(
         model_xml(body=solver(dfield(data="<ConcentrationFileName>none.txt</ConcentrationFileName>"))),
         base_dir=str(tmp_path))

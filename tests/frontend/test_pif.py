@@ -42,7 +42,7 @@ def test_malformed_lines_all_reported(tmp_path):
     assert [ln for ln, _ in e.problems] == [1, 2, 4]
     assert str(e).splitlines()[0] == (f"{f}:1: expected 8 fields (cellId typeName xLow xHigh yLow yHigh zLow "
                                       f"zHigh), found 7: '1 Body 0 4 0 4 0'")
-    assert str(e).splitlines()[1] == f"{f}:2: not an integer: xHigh='x'"
+    assert str(e).splitlines()[1] == f"{f}:2: not an integer: xHigh"      # only the first line is quoted
 
 
 def test_write_read_round_trip(tmp_path):

@@ -55,7 +55,7 @@ def demos(tmp_path_factory):
 
 @pytest.mark.parametrize("project", sorted(VALIDATE))
 def test_demo_validates(demos, project, capsys):
-    rc = cli(["validate", str(demos / project)])
+    rc = cli(["validate", "--exec", str(demos / project)])
     captured = capsys.readouterr()
     if VALIDATE[project] is None:
         assert rc == 0, captured.err

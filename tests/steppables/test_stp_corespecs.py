@@ -452,13 +452,13 @@ CompuCellSetup.run()
 
 def test_validate_a_specs_project_and_errors_point_at_register_line(tmp_path, capsys):
     p = make_project(tmp_path / "ok", SPECS_MAIN.format(steps=5, extra_import="", body=""))
-    assert cli(["validate", str(p)]) == 0
+    assert cli(["validate", "--exec", str(p)]) == 0
     assert "OK — lattice 40x40x1, 3 cell types, plugins CellType, Volume, Contact" in capsys.readouterr().out
     main = SPECS_MAIN.format(steps=5, extra_import="", body='bad = VolumePlugin()\nbad.param_new("X", 1, 1)\n'
                                                                'CompuCellSetup.register_specs(bad)')
     bad = make_project(tmp_path / "bad", main.replace("volume = VolumePlugin()", "volume = None").replace(
         "    volume.param_new(t, target_volume=25, lambda_volume=2)\n", "").replace("volume, contact", "contact"))
-    assert cli(["validate", str(bad)]) == 1
+    assert cli(["validate", "--exec", str(bad)]) == 1
     err = capsys.readouterr().err
     line = next(i for i, t in enumerate(bad.parent.joinpath("Simulation/main.py").read_text().splitlines(), 1)
                 if "register_specs(bad)" in t)
@@ -467,14 +467,14 @@ def test_validate_a_specs_project_and_errors_point_at_register_line(tmp_path, ca
 
 def test_registry_rules(tmp_path, capsys):
     main = SPECS_MAIN.format(steps=5, extra_import="", body="CompuCellSetup.register_specs(PottsCore())")
-    assert cli(["validate", str(make_project(tmp_path / "dup", main))]) == 1
+    assert cli(["validate", "--exec", str(make_project(tmp_path / "dup", main))]) == 1
     assert "a PottsCore spec (name 'potts') is already registered" in capsys.readouterr().err
     main = SPECS_MAIN.format(steps=5, extra_import="", body="CompuCellSetup.register_specs(object())")
-    assert cli(["validate", str(make_project(tmp_path / "obj", main))]) == 1
+    assert cli(["validate", "--exec", str(make_project(tmp_path / "obj", main))]) == 1
     assert "is not a core specs instance" in capsys.readouterr().err
     # a plugin this engine does not implement: the parser's not-implemented report
     main = SPECS_MAIN.format(steps=5, extra_import="", body="CompuCellSetup.register_specs(CurvaturePlugin())")
-    assert cli(["validate", str(make_project(tmp_path / "curv", main))]) == 1
+    assert cli(["validate", "--exec", str(make_project(tmp_path / "curv", main))]) == 1
     assert "plugin Curvature is a CompuCell3D plugin that is not implemented yet" in capsys.readouterr().err
 
 
@@ -619,7 +619,7 @@ def demos(tmp_path_factory):
 @pytest.mark.parametrize("demo", sorted(DEMO_EXPECTED))
 def test_compucell3d_pycorespecs_demos_validate(demos, demo, capsys):
     project = demos / demo / f"{demo}.cc3d"
-    rc = cli(["validate", str(project)])
+    rc = cli(["validate", "--exec", str(project)])
     captured = capsys.readouterr()
     expected = DEMO_EXPECTED[demo]
     if expected is None:

@@ -117,7 +117,7 @@ def demos(tmp_path_factory):
 
 @pytest.mark.parametrize("demo", ["Motility2D", "Motility3D"])
 def test_motility_demos_validate(demos, demo, capsys):
-    assert cli(["validate", str(demos / demo / f"{demo}.cc3d")]) == 0
+    assert cli(["validate", "--exec", str(demos / demo / f"{demo}.cc3d")]) == 0
     out = capsys.readouterr().out
     assert "OK — lattice" in out and "ImplicitMotility" in out
 
