@@ -23,7 +23,7 @@ from __future__ import annotations
 from ..spec import AdhesionFlexParams
 from .base import ElementParser
 from .contact import neighborhood, require_celltype
-from .focal_point_plasticity import LawError, compile_law
+from cpm.model.expr import LawError, compile_law
 
 KNOWN = ("AdhesionMolecule", "AdhesionMoleculeDensity", "BindingFormula", "NeighborOrder", "Depth",
          "WeightEnergyByDistance")

@@ -26,7 +26,7 @@ from ..errors import did_you_mean
 from ..spec import ContactLocalProductParams
 from .base import ElementParser
 from .contact import energy_table, neighborhood, require_celltype
-from .focal_point_plasticity import LawError, compile_law
+from cpm.model.expr import LawError, compile_law
 
 KNOWN = ("ContactSpecificity", "EnergyOffset", "ContactFunctionType", "UseMediumLocal", "CustomFunction",
          "NeighborOrder", "Depth", "WeightEnergyByDistance")

@@ -81,8 +81,7 @@ def parse(el, ctx):
         text = "" if term.text is None else term.text.strip()
         if not text:
             continue                       # CompuCell3D: an empty term is "0.0"
-        from cpm.pde.expr import compile_vars
-        from .focal_point_plasticity import LawError
+        from cpm.model.expr import LawError, compile_vars
         try:
             compile_vars(text, names, where="AdditionalTerm", example=f"0.01*{fs.name}")
         except LawError as err:

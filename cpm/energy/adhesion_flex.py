@@ -90,7 +90,7 @@ def delta(idx, x, y, z, new, old, S, P):
 
 
 def _program(formula: str, variables=("Molecule1", "Molecule2")):
-    from cc3dml.plugins.focal_point_plasticity import compile_law
+    from cpm.model.expr import compile_law
     prog, consts, depth = compile_law(formula, builtins=tuple(variables))
     return (np.array(prog, dtype=np.int64).reshape(-1, 2), np.array(consts + [0.0], dtype=np.float64),
             np.zeros(depth + 1, dtype=np.float64), prog, consts)
@@ -152,7 +152,7 @@ class AdhesionFlexTerm(VectorContactTerm):
 
     # ---------------------------------------------------------------- reference pair energy (Python)
     def formula_value(self, m1: float, m2: float) -> float:
-        from cc3dml.plugins.focal_point_plasticity import evaluate_law
+        from cpm.model.expr import evaluate_law
         return float(evaluate_law(self._prog, self._consts, m1, m2, 0.0))
 
     def pair_energy(self, a, b, values) -> float:

@@ -103,7 +103,7 @@ class ContactLocalProductTerm(VectorContactTerm):
         self._prog, self._consts = [], []
         self.code, self.consts, self.stack = np.zeros((0, 2), dtype=np.int64), np.zeros(1), np.zeros(1)
         if params.expression is not None:
-            from cc3dml.plugins.focal_point_plasticity import compile_law
+            from cpm.model.expr import compile_law
             self._prog, self._consts, depth = compile_law(params.expression, builtins=tuple(params.variables))
             self.code = np.array(self._prog, dtype=np.int64).reshape(-1, 2)
             self.consts = np.array(self._consts + [0.0], dtype=np.float64)
@@ -131,7 +131,7 @@ class ContactLocalProductTerm(VectorContactTerm):
         elif fn == MIN:
             g = float(min(ca, cb))
         else:
-            from cc3dml.plugins.focal_point_plasticity import evaluate_law
+            from cpm.model.expr import evaluate_law
             g = float(evaluate_law(self._prog, self._consts, float(ca), float(cb), 0.0))
         return off - g * float(self.K[ta, int(ci[b, TYPE])])
 

@@ -85,7 +85,7 @@ T_LISTED, T_N = 0, 1
 Y_LISTED, Y_TOTAL = 0, 1
 INT_MAX = 2147483647
 
-# law opcodes (cc3dml.plugins.focal_point_plasticity.compile_law)
+# law opcodes (cpm.model.expr.compile_law)
 OP_CONST, OP_VAR, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_F1, OP_F2 = range(10)
 OP_MIN, OP_MAX, OP_SUM, OP_AVG = 10, 11, 12, 13
 OP_LT, OP_GT, OP_LE, OP_GE, OP_EQ, OP_NE = 14, 15, 16, 17, 18, 19
@@ -730,7 +730,7 @@ def set_mcs(mcs, S, P):
 
 # ============================================================================ Python side
 def _law_program(params):
-    from cc3dml.plugins.focal_point_plasticity import compile_law
+    from cpm.model.expr import compile_law
     if params.law_expression is None:
         return np.zeros((0, 2), dtype=np.int64), np.zeros(1), np.zeros(1)
     prog, consts, depth = compile_law(params.law_expression, params.law_variables)

@@ -470,7 +470,7 @@ class DiffusionSolverFE:
             fs = f.spec
             row = self.row(f)
             if fs.initial_expression:
-                from cc3dml.plugins.focal_point_plasticity import compile_law
+                from cpm.model.expr import compile_law
                 prog, consts, depth = compile_law(fs.initial_expression, builtins=("x", "y", "z"),
                                                   where="InitialConcentrationExpression", example="x*y")
                 code = np.array(prog, dtype=np.int64).reshape(-1, 2)

@@ -1,6 +1,6 @@
 """Compiled muParser-style expressions over an array of variables (ReactionDiffusionSolverFE).
 
-The programs come from :func:`cc3dml.plugins.focal_point_plasticity.compile_law` (postfix
+The programs come from :func:`cpm.model.expr.compile_law` (postfix
 ``(opcode, argument)`` rows, ``ternary=True`` for ``c ? a : b``); FocalPointPlasticity's
 evaluator takes three scalar variables, this one reads ``OP_VAR k`` from ``vars[k]`` so a
 reaction term can name ``CellType``, ``x``, ``y``, ``z`` and every field of its solver.
@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from cc3dml.plugins import focal_point_plasticity as _law
+from cpm.model import expr as _law
 
 OP_CONST, OP_VAR, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_F1, OP_F2 = range(10)
 OP_MIN, OP_MAX, OP_SUM, OP_AVG = 10, 11, 12, 13
@@ -139,19 +139,3 @@ def eval_vars(code, consts, stack, vars):
                 r = 1.0 if a != b else 0.0
             stack[sp - 1] = r
     return stack[sp - 1]
-
-
-def compile_vars(expression: str, names, where: str, example: str):
-    """(code int64[n, 2], consts float64[m], stack float64[d]) of ``expression`` over ``names``
-    (raises :class:`~cc3dml.plugins.focal_point_plasticity.LawError`)."""
-    names = tuple(names)
-    prog, consts, depth = _law.compile_law(
-        expression, builtins=names, where=where, example=example, max_builtins=len(names), ternary=True,
-        unknown_hint="the expression can use " + ", ".join(names))
-    code = np.array(prog, dtype=np.int64).reshape(-1, 2)
-    return code, np.array(consts + [0.0], dtype=np.float64), np.zeros(depth + 1, dtype=np.float64)
-
-
-def is_zero(code, consts) -> bool:
-    """The program is the constant 0 (CompuCell3D's default AdditionalTerm "0.0")."""
-    return code.shape[0] == 1 and code[0, 0] == OP_CONST and consts[code[0, 1]] == 0.0

@@ -37,7 +37,8 @@ from numba import njit
 
 from cpm.pde.diffusion_fe import (FLT_EPS, K_PERIODIC, DiffusionSolverFE, _Field, bc_ghosts, field_substeps,
                                   fill_types, prep_type_ghosts)
-from cpm.pde.expr import compile_vars, eval_vars, is_zero
+from cpm.model.expr import compile_vars, is_zero
+from cpm.pde.expr import eval_vars
 
 OPT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 BUILTINS = ("CellType", "x", "y", "z")

@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from cc3dml.plugins.focal_point_plasticity import compile_law, evaluate_law
+from cpm.model.expr import compile_law, evaluate_law
 from cc3dml.spec import ContactParams, PluginSpec
 from cpm.energy import focal_point_plasticity as F
 from cpm.energy.focal_point_plasticity import get_plugin

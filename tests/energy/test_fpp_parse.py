@@ -6,7 +6,7 @@ import math
 import pytest
 
 from cc3dml import ModelErrors, parse_xml_string
-from cc3dml.plugins.focal_point_plasticity import LawError, compile_law, evaluate_law
+from cpm.model.expr import LawError, compile_law, evaluate_law
 
 TYPES = """
   <Plugin Name="CellType">
