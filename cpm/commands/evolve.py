@@ -4,10 +4,16 @@
     cpm evolve --resume out/evo                 # continue an interrupted run
     cpm evolve --plot out/evo                   # redraw the figures from the files
     cpm evolve models/protocell/evolve.yaml --scheduler tcp://host:8786   # dask cluster
+
+Exit status: 0 done; 1 bad input (config file, checkpoint, partial.jsonl, a folder that is not an
+evolution's); 2 bad command-line use (conflicting or out-of-range options); 130 interrupted.
+Every failure is one line on stderr, no traceback.
 """
 from __future__ import annotations
 
 import sys
+
+OVERRIDES = ("seed", "population", "generations", "runs", "cycles")
 
 
 def add_arguments(p):
@@ -21,38 +27,60 @@ def add_arguments(p):
     p.add_argument("--seed", type=int, default=None, help="master seed (overrides the config)")
     p.add_argument("--population", type=int, default=None,
                    help="population size (overrides the config; survivors/children/random scaled)")
-    p.add_argument("--generations", type=int, default=None, help="generations (overrides the config)")
+    p.add_argument("--generations", type=int, default=None,
+                   help="generations (overrides the config; with --resume: at least those done)")
     p.add_argument("--runs", "-K", type=int, default=None, help="runs K per evaluation (overrides the config)")
     p.add_argument("--cycles", "-T", type=int, default=None, help="actuation cycles T per run (overrides the config)")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress on stderr")
 
 
+def _usage(args) -> str | None:
+    """Why this combination of options cannot work, or None."""
+    if args.plot and (args.config or args.resume):
+        return "--plot DIR redraws the figures of DIR and does nothing else; give it alone"
+    if args.resume:
+        if args.config:
+            return "--resume DIR uses the config saved in DIR; do not give CONFIG too"
+        fixed = [f"--{k}" for k in OVERRIDES if k != "generations" and getattr(args, k) is not None]
+        if fixed:
+            return (f"--resume DIR continues the saved evolution unchanged; {', '.join(fixed)} cannot change it "
+                    f"(only --generations can extend it)")
+        if args.out:
+            return "--resume DIR writes into DIR; do not give --out too"
+    elif not args.plot and not args.config:
+        return "give a CONFIG.yaml (e.g. models/protocell/evolve.yaml), --resume DIR or --plot DIR"
+    if args.workers is not None and args.workers < 1:
+        return f"--workers {args.workers}: give 1 (this process) or more worker processes"
+    if args.workers is not None and args.scheduler:
+        return "--workers and --scheduler exclude each other (a dask cluster has its own workers)"
+    return None
+
+
 def main(args) -> int:
     from cpm.evolution import evolve as E
+    from cpm.tasks import StoreError
+    why = _usage(args)
+    if why:
+        print(f"cpm evolve: {why}", file=sys.stderr)
+        return 2
     try:
         if args.plot:
             for f in E.plot(args.plot):
                 print(f)
             return 0
         if args.resume:
-            if args.config:
-                print("cpm evolve: --resume DIR uses the config saved in DIR; do not give CONFIG too", file=sys.stderr)
-                return 2
-            E.run({"generations": args.generations}, args.resume, workers=args.workers, scheduler=args.scheduler,
-                  resume=True, progress=not args.quiet)
-            print(f"results in {args.resume}")
+            ck = E.run({"generations": args.generations}, args.resume, workers=args.workers,
+                       scheduler=args.scheduler, resume=True, progress=not args.quiet)
+            print(f"results in {args.resume} ({ck.next_generation} of {ck.config['generations']} generations done)")
             return 0
-        if not args.config:
-            print("cpm evolve: give a CONFIG.yaml (e.g. models/protocell/evolve.yaml), --resume DIR or --plot DIR",
-                  file=sys.stderr)
-            return 2
-        cfg = E.load_config(args.config, {"seed": args.seed, "population": args.population,
-                                          "generations": args.generations, "runs": args.runs,
-                                          "cycles": args.cycles})
+        cfg = E.load_config(args.config, {k: getattr(args, k) for k in OVERRIDES})
         out = args.out or "out/evolve"
         E.run(cfg, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
         print(f"results in {out}")
         return 0
-    except E.ConfigError as e:
+    except E.UsageError as e:
         print(f"cpm evolve: {e}", file=sys.stderr)
         return 2
+    except (E.ConfigError, E.CheckpointError, StoreError) as e:
+        print(f"cpm evolve: {e}", file=sys.stderr)
+        return 1

@@ -34,17 +34,21 @@ import io
 import json
 import math
 import os
+import re
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures import Executor
 from typing import Callable, Optional
 
 import numpy as np
 
 from cpm.rng import derive_seed
+from cpm.tasks import InlineExecutor, Journal, Task, atomic_write, dask_executor, process_pool, run_tasks
 
-from . import ga
-from .genome import CODES, STATE_OF_CODE, Genome, GenomeError, check_layout, check_scale
+from . import checkpoint, ga
+from .checkpoint import Checkpoint, CheckpointError, GenerationRecord, check_result
+from .genome import (CELL_DIAMETER, CODES, STATE_OF_CODE, Genome, GenomeError, check_layout, check_scale,
+                     morphology_extent)
 
 CHECKPOINT = "checkpoint.json"
 PARTIAL = "partial.jsonl"
@@ -53,7 +57,17 @@ FITNESS_ENV = "CPM_EVOLVE_FITNESS"        # overrides the config's fitness (test
 
 
 class ConfigError(ValueError):
-    """A bad evolution configuration (the message names the key and the allowed values)."""
+    """A bad evolution configuration or input file (exit 1).  Messages about one config key start
+    with ``key: ``; :attr:`key` holds it, so the file's line can be added (:func:`load_config`)."""
+
+    def __init__(self, msg: str, key: Optional[str] = None):
+        super().__init__(msg)
+        m = re.match(r"([a-z_]+): ", msg)
+        self.key = key if key is not None else (m.group(1) if m else None)
+
+
+class UsageError(ConfigError):
+    """Bad command-line use: an option value or combination that cannot work (exit 2)."""
 
 
 DEFAULTS = {
@@ -168,12 +182,36 @@ def validate(raw: dict) -> dict:
         cfg["scale"] = check_scale(cfg["scale"])
     except GenomeError:
         raise ConfigError(f"scale: {cfg['scale']!r}; allowed values: 1, 2, 3") from None
+    limit = max_side(cfg["zone"], cfg["scale"], cfg["layout"])
+    if cfg["side"] > limit:
+        need = zone_needed(cfg["side"], cfg["scale"], cfg["layout"])
+        allowed = f"1 to {limit}" if limit >= 1 else "none"
+        raise ConfigError(f"side: {cfg['side']}; allowed range: {allowed} for zone {cfg['zone']} px, scale "
+                          f"{cfg['scale']}, {cfg['layout']} layout (a {cfg['side']}x{cfg['side']} morphology needs "
+                          f"a zone of at least {need} px)")
     try:
         cfg["stub_delay"] = float(cfg["stub_delay"])
     except (TypeError, ValueError):
         raise ConfigError(f"stub_delay: {cfg['stub_delay']!r} must be a number of seconds") from None
     ga_params(cfg).check()
     return cfg
+
+
+def zone_needed(side: int, scale: int, layout: str) -> int:
+    """The smallest zone (px) that holds a side × side genome (genome.check_zone's rule, which
+    reads only the genome's side)."""
+    from types import SimpleNamespace
+    return morphology_extent(SimpleNamespace(side=side), scale, layout) + 4
+
+
+def max_side(zone: int, scale: int, layout: str) -> int:
+    """The largest genome side whose morphology fits a zone of ``zone`` px (0: none fits)."""
+    n = max(0, (zone - 5 - (int(scale * CELL_DIAMETER / 2) if layout == "hex" else 0)) // (CELL_DIAMETER * scale))
+    while n > 0 and zone_needed(n, scale, layout) > zone:      # the formula checked against check_zone's rule
+        n -= 1
+    while zone_needed(n + 1, scale, layout) <= zone:
+        n += 1
+    return n
 
 
 def ga_params(cfg: dict) -> ga.GAParams:
@@ -191,22 +229,79 @@ def rescale_counts(cfg: dict, population: int) -> dict:
     return {**cfg, "population": population, "survivors": s, "children": c, "random": population - s - c}
 
 
+def read_config_file(path: str):
+    """The YAML value in ``path`` (None for an empty file); :class:`ConfigError` with the file's
+    name (and line) for a missing, unreadable, non-text or non-YAML file."""
+    import yaml
+    if os.path.isdir(path):
+        raise ConfigError(f"{path}: is a folder, not an evolution config (a YAML file such as "
+                          f"models/protocell/evolve.yaml)")
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: config file not found") from None
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot be read ({e.strerror or e})") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[:e.start].count(b"\n") + 1
+        raise ConfigError(f"{path}:{line}: not UTF-8 text (byte 0x{data[e.start]:02x}); an evolution config is a "
+                          f"YAML text file such as models/protocell/evolve.yaml") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f":{mark.line + 1}" if mark is not None else ""
+        what = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise ConfigError(f"{path}{where}: not valid YAML: {what}") from None
+
+
+def _key_line(path: str, key: Optional[str]) -> Optional[int]:
+    """Line of ``key`` in the config file (top level or under ``evaluation:``), if it is there."""
+    if not key:
+        return None
+    import yaml
+    try:
+        with open(path, encoding="utf-8") as f:
+            root = yaml.compose(f)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return None
+    nodes = [root]
+    while nodes:
+        node = nodes.pop(0)
+        if isinstance(node, yaml.MappingNode):
+            for k, v in node.value:
+                if getattr(k, "value", None) == key:
+                    return k.start_mark.line + 1
+                if getattr(k, "value", None) == "evaluation":
+                    nodes.append(v)
+    return None
+
+
 def load_config(path: Optional[str] = None, overrides: Optional[dict] = None) -> dict:
-    raw: dict = {}
-    if path:
-        import yaml
-        try:
-            with open(path) as f:
-                raw = yaml.safe_load(f) or {}
-        except FileNotFoundError:
-            raise ConfigError(f"config file {path!r} not found") from None
-        except yaml.YAMLError as e:
-            raise ConfigError(f"config file {path!r} is not valid YAML: {e}") from None
-    cfg = validate(raw)
+    """The validated config from the YAML file ``path`` (none: the defaults) with the command
+    line's ``overrides`` (None values ignored; ``population`` alone rescales survivors / children
+    / random).  A bad file raises :class:`ConfigError` (``path:line: key: ...``), a bad override
+    :class:`UsageError` (``--key value: ...``)."""
+    raw = read_config_file(path) if path else {}
+    try:
+        cfg = validate(raw)
+    except ConfigError as e:
+        line = _key_line(path, e.key) if path else None
+        raise ConfigError(f"{path}{f':{line}' if line else ''}: {e}" if path else str(e), e.key) from None
     ov = {k: v for k, v in (overrides or {}).items() if v is not None}
-    if "population" in ov and not any(k in ov for k in ("survivors", "children", "random")):
-        cfg = rescale_counts(cfg, int(ov.pop("population")))
-    cfg = validate({**cfg, **ov})
+    given = dict(ov)
+    try:
+        if "population" in ov and not any(k in ov for k in ("survivors", "children", "random")):
+            cfg = rescale_counts(cfg, int(ov.pop("population")))
+        cfg = validate({**cfg, **ov})
+    except ConfigError as e:
+        if e.key in given:
+            raise UsageError(f"--{e.key} {given[e.key]}: {str(e)[len(e.key) + 2:]}", e.key) from None
+        opts = ", ".join(f"--{k} {v}" for k, v in given.items())
+        raise UsageError(f"with {opts}: {e}", e.key) from None
     env = os.environ.get(FITNESS_ENV)
     if env:
         cfg = validate({**cfg, "fitness": env})
@@ -292,100 +387,55 @@ def individual_seed(master: int, generation: int, index: int) -> int:
 
 
 # ---------------------------------------------------------------------- executors
-class InlineExecutor(Executor):
-    """Runs each call at submit time in this process (``--workers 1``)."""
-
-    def submit(self, fn, *args, **kwargs):
-        f: Future = Future()
-        try:
-            f.set_result(fn(*args, **kwargs))
-        except BaseException as e:          # pragma: no cover - propagated via result()
-            f.set_exception(e)
-        return f
-
-
-def max_in_flight(executor: Executor) -> int:
-    """Evaluations submitted ahead of their results: one in this process, two per worker process
-    (workers never idle while a result is recorded), every individual for a dask cluster."""
-    if isinstance(executor, InlineExecutor):
-        return 1
-    if isinstance(executor, ProcessPoolExecutor):
-        return 2 * max(1, executor._max_workers)
-    return 1 << 30
-
-
-def dask_executor(address: str):
-    """(executor, closer) for a dask.distributed scheduler address (``local`` starts a LocalCluster
-    with two single-threaded worker processes, its dashboard on a free port; the closer shuts the
-    client and, for ``local``, the cluster)."""
-    try:
-        from dask.distributed import Client, LocalCluster
-    except ImportError:
-        raise ConfigError("--scheduler needs dask.distributed, which is not installed: "
-                          "pip install 'cpm[dask]' (or pip install 'dask[distributed]')") from None
-    if address == "local":
-        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
-        client = Client(cluster)
-
-        def closer():
-            client.close()
-            cluster.close()
-        return client.get_executor(), closer
-    client = Client(address)
-    return client.get_executor(), client.close
-
-
 def make_executor(cfg: dict, workers: Optional[int] = None, scheduler: Optional[str] = None):
-    """(executor, closer) for the run."""
+    """(executor, closer) for the run: a dask cluster (``scheduler``), this process (``workers``
+    1) or ``workers`` forked processes (default all cores; started after the kernels are loaded
+    here, so they start warm)."""
     if scheduler:
-        return dask_executor(scheduler)
+        try:
+            return dask_executor(scheduler)
+        except ImportError as e:
+            raise UsageError(f"--scheduler {scheduler}: {e}") from None
     from .replicates import default_jobs
     n = default_jobs() if workers is None else int(workers)
     if n <= 1:
         return InlineExecutor(), lambda: None
-    import multiprocessing
     if cfg["fitness"] == "simulation":
         from .replicates import warm_up
-        warm_up(cfg["cc3d_version"], cfg["sampler"])       # forked workers start warm
-    methods = multiprocessing.get_all_start_methods()
-    ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    ex = ProcessPoolExecutor(max_workers=n, mp_context=ctx)
+        warm_up(cfg["cc3d_version"], cfg["sampler"])
+    ex = process_pool(n)
     return ex, lambda: ex.shutdown(wait=False, cancel_futures=True)
 
 
 # ---------------------------------------------------------------------- files
-def atomic_write(path: str, text: str):
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
 def _state_to_json(state: dict) -> dict:
     return json.loads(json.dumps(state, default=lambda o: o.tolist() if hasattr(o, "tolist") else int(o)))
 
 
-def load_checkpoint(out: str) -> dict:
-    with open(os.path.join(out, CHECKPOINT)) as f:
-        return json.load(f)
+def load_checkpoint(out: str) -> Checkpoint:
+    """The validated checkpoint of the evolution in folder ``out`` (:class:`CheckpointError` if unusable)."""
+    return checkpoint.load(os.path.join(out, CHECKPOINT))
 
 
-def _read_partial(out: str, generation: int) -> dict:
-    path = os.path.join(out, PARTIAL)
-    got: dict = {}
-    if not os.path.exists(path):
-        return got
-    with open(path) as f:
-        for line in f:
-            try:
-                d = json.loads(line)
-            except json.JSONDecodeError:          # a line cut by a kill
-                continue
-            if d.get("generation") == generation:
-                got[(int(d["index"]), int(d["seed"]), d["genome"])] = d["result"]
-    return got
+def eval_key(generation: int, index: int, seed: int, genome: str) -> str:
+    """The task key of one evaluation: everything its result depends on besides the saved config."""
+    return f"g{generation}:i{index}:s{seed}:{genome}"
+
+
+def _legacy_key(rec: dict) -> str:
+    """partial.jsonl lines written before the task runner: generation, index, seed, genome fields."""
+    return eval_key(int(rec["generation"]), int(rec["index"]), int(rec["seed"]), str(rec["genome"]))
+
+
+def _checked_result(r) -> dict:
+    def fail(what):
+        raise ValueError("the result" + what)
+    return check_result(r, fail)
+
+
+def partial_journal(out: str) -> Journal:
+    """Finished evaluations of the generation in progress (emptied after each checkpoint)."""
+    return Journal(os.path.join(out, PARTIAL), decode=_checked_result, key_of=_legacy_key)
 
 
 def write_tables(out: str, history: list):
@@ -396,23 +446,143 @@ def write_tables(out: str, history: list):
     wb = csv.writer(best, lineterminator="\n")
     wb.writerow(["generation", "genome", "F", "D", "sigma"])
     for h in history:
-        for i, g in enumerate(h["population"]):
-            r = h["results"][i]
-            w.writerow([h["generation"], i, h["roles"][i], g, repr(r["F"]), repr(r["D"]), repr(r["sigma"]),
-                        h["seeds"][i]])
-        b = ga.rank([r["F"] for r in h["results"]])[0]
-        r = h["results"][b]
-        wb.writerow([h["generation"], h["population"][b], repr(r["F"]), repr(r["D"]), repr(r["sigma"])])
+        for i, g in enumerate(h.population):
+            r = h.results[i]
+            w.writerow([h.generation, i, h.roles[i], g, repr(r["F"]), repr(r["D"]), repr(r["sigma"]), h.seeds[i]])
+        b = ga.rank([r["F"] for r in h.results])[0]
+        r = h.results[b]
+        wb.writerow([h.generation, h.population[b], repr(r["F"]), repr(r["D"]), repr(r["sigma"])])
     atomic_write(os.path.join(out, "generations.csv"), buf.getvalue())
     atomic_write(os.path.join(out, "best.csv"), best.getvalue())
 
 
-# ---------------------------------------------------------------------- the run loop
+# ---------------------------------------------------------------------- starting and resuming
+def _prepare_out(out: str) -> None:
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise UsageError(f"--out {out}: is a file, not a folder; choose a folder for the evolution's outputs")
+    try:
+        os.makedirs(out, exist_ok=True)
+        probe = os.path.join(out, f".cpm-write-test{os.getpid()}")
+        open(probe, "w").close()
+        os.remove(probe)
+    except OSError as e:
+        raise ConfigError(f"--out {out}: cannot write there ({e.strerror or e}); choose a writable folder") from None
+
+
+def start_run(cfg: dict, out: str) -> tuple:
+    """(checkpoint, generator) of a new evolution in ``out`` (refused where one is already)."""
+    _prepare_out(out)
+    if os.path.exists(os.path.join(out, CHECKPOINT)):
+        raise UsageError(f"{out} already holds an evolution ({CHECKPOINT}); use --resume {out} to continue it or "
+                         f"choose another --out")
+    rng = np.random.Generator(np.random.PCG64(cfg["seed"]))
+    pop = ga.random_population(rng, ga_params(cfg))
+    ck = Checkpoint(config=cfg, next_population=[str(g) for g in pop], next_roles=["random"] * len(pop),
+                    next_carried=[None] * len(pop), rng_state=_state_to_json(rng.bit_generator.state))
+    if os.path.exists(os.path.join(out, PARTIAL)):
+        os.remove(os.path.join(out, PARTIAL))
+    return ck, rng
+
+
+def resume_run(out: str, overrides: Optional[dict] = None) -> tuple:
+    """(checkpoint, generator) of the evolution saved in ``out``; ``overrides`` may set
+    ``generations`` (at least the generations done), the environment the fitness."""
+    if not os.path.isdir(out):
+        what = "is a file, not an evolution folder" if os.path.exists(out) else "does not exist"
+        raise ConfigError(f"--resume {out}: {what} (nothing to resume); start one with "
+                          f"cpm evolve CONFIG.yaml --out {out}")
+    if not os.path.exists(os.path.join(out, CHECKPOINT)):
+        raise ConfigError(f"--resume {out}: no {CHECKPOINT} there (nothing to resume); start one with "
+                          f"cpm evolve CONFIG.yaml --out {out}")
+    ck = load_checkpoint(out)
+    saved = dict(ck.config)
+    gens = (overrides or {}).get("generations")
+    if gens is not None and gens != saved["generations"]:
+        done = ck.next_generation
+        if gens < done:
+            raise UsageError(f"--generations {gens}: {out} has already run {done} generation(s) (of the "
+                             f"{saved['generations']} configured); give --generations {done} or more, or leave it "
+                             f"out to finish the {saved['generations']}")
+        saved["generations"] = gens
+    if os.environ.get(FITNESS_ENV):
+        saved["fitness"] = os.environ[FITNESS_ENV]
+    ck.config = validate(saved)
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = ck.rng_state
+    return ck, rng
+
+
+# ---------------------------------------------------------------------- one generation
+def evaluate_generation(ck: Checkpoint, executor: Executor, out: str, meter: "Progress") -> tuple:
+    """(seeds, results) of generation ``ck.next_generation``: carried survivors (``keep``), then
+    evaluations already in partial.jsonl, then the rest through the task runner (each result
+    journalled as it arrives)."""
+    cfg, gen, pop = ck.config, ck.next_generation, ck.next_population
+    seeds = [individual_seed(cfg["seed"], gen, i) for i in range(len(pop))]
+    results: list = [None] * len(pop)
+    if cfg["survivor_fitness"] == "keep":
+        for i, c in enumerate(ck.next_carried):
+            if c is not None:
+                results[i] = c
+    # largest morphologies first (cost ~ cells): the generation does not end on one long
+    # evaluation while the other workers idle; results go by key, so the order changes nothing else
+    todo = sorted((i for i in range(len(pop)) if results[i] is None), key=lambda i: -Genome.parse(pop[i]).n_cells)
+    tasks = [Task(eval_key(gen, i, seeds[i], pop[i]), evaluate_one, (cfg["fitness"], pop[i], seeds[i], cfg))
+             for i in todo]
+    index = {t.key: i for t, i in zip(tasks, todo)}
+
+    def record(task, result, cached):
+        results[index[task.key]] = result
+        if not cached:
+            fs = [r["F"] for r in results if r is not None]
+            meter.update(gen, cfg["generations"], sum(r is not None for r in results), len(pop), max(fs),
+                         float(np.mean(fs)))
+
+    run_tasks(tasks, executor, store=partial_journal(out), on_result=record)
+    return seeds, results
+
+
+def advance(ck: Checkpoint, seeds: list, results: list, rng: np.random.Generator) -> None:
+    """The GA step: record the evaluated generation, draw the next population with ``rng``."""
+    cfg, gen, pop = ck.config, ck.next_generation, ck.next_population
+    p = ga_params(cfg)
+    fs = [r["F"] for r in results]
+    ck.history.append(GenerationRecord(generation=gen, population=pop, roles=ck.next_roles, seeds=seeds,
+                                       results=results))
+    new, roles = ga.next_generation(rng, [Genome.parse(g) for g in pop], fs, p,
+                                    [r.get("direction", float("nan")) for r in results])
+    order = ga.rank(fs)
+    ck.next_generation = gen + 1
+    ck.next_population = [str(g) for g in new]
+    ck.next_roles = roles
+    ck.next_carried = [results[order[k]] if k < p.survivors else None for k in range(len(new))]
+    ck.rng_state = _state_to_json(rng.bit_generator.state)
+
+
+def save_generation(out: str, ck: Checkpoint) -> None:
+    """Checkpoint first (atomically), then empty the journal: a kill between the two leaves
+    journal lines of a finished generation, whose keys no later generation asks for."""
+    ck.save(os.path.join(out, CHECKPOINT))
+    open(os.path.join(out, PARTIAL), "w").close()
+    write_tables(out, ck.history)
+
+
+def generation_summary(h: GenerationRecord, seconds: float) -> str:
+    fs = [r["F"] for r in h.results]
+    order = ga.rank(fs)
+    top = sorted(fs, reverse=True)[:max(1, int(round(0.2 * len(fs))))]
+    return (f"generation {h.generation} done in {seconds:.1f} s: best F {max(fs):.5g} "
+            f"({h.population[order[0]]}), mean F {np.mean(fs):.5g}, top-20% mean {np.mean(top):.5g}")
+
+
+# ---------------------------------------------------------------------- progress and log
 class Progress:
-    def __init__(self, total_evals: int, enabled: bool, log):
+    """The terminal line: generation, evaluations done (this generation and the run), rate,
+    best and mean F so far, ETA (redrawn at most twice a second and at each generation's end)."""
+
+    def __init__(self, total_evals: int, enabled: bool):
         self.total = total_evals
         self.enabled = enabled
-        self.log = log
         self.t0 = time.perf_counter()
         self.done = 0
         self.last = 0.0
@@ -434,137 +604,97 @@ class Progress:
         sys.stderr.flush()
 
 
+class RunLog:
+    """evolve.log (appended: one line per start/resume and per generation) and, with ``echo``,
+    the generation lines on stderr."""
+
+    def __init__(self, out: str, echo: bool):
+        self.f = open(os.path.join(out, "evolve.log"), "a")
+        self.echo = echo
+
+    def line(self, msg: str, echo: bool = False):
+        self.f.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} {msg}\n")
+        self.f.flush()
+        if echo and self.echo:
+            sys.stderr.write("\n" + msg + "\n")
+
+    def close(self):
+        self.f.close()
+
+
+# ---------------------------------------------------------------------- the run
 def run(cfg: dict, out: str, *, workers: Optional[int] = None, scheduler: Optional[str] = None,
         executor: Optional[Executor] = None, resume: bool = False, progress: bool = True,
-        plots: bool = True, stop_after: Optional[int] = None) -> dict:
+        plots: bool = True, stop_after: Optional[int] = None) -> Checkpoint:
     """Run (or, with ``resume``, continue) the evolution into ``out``; returns the final checkpoint.
 
-    ``stop_after``: return after this many generations of this call (tests)."""
-    os.makedirs(out, exist_ok=True)
-    ck_path = os.path.join(out, CHECKPOINT)
-    if resume:
-        if not os.path.exists(ck_path):
-            raise ConfigError(f"--resume {out}: no {CHECKPOINT} there (nothing to resume)")
-        state = load_checkpoint(out)
-        saved = state["config"]
-        if cfg.get("generations") and cfg["generations"] != saved["generations"]:
-            saved = {**saved, "generations": cfg["generations"]}
-        if os.environ.get(FITNESS_ENV):
-            saved = {**saved, "fitness": os.environ[FITNESS_ENV]}
-        cfg = validate(saved)
-        rng = np.random.Generator(np.random.PCG64())
-        rng.bit_generator.state = state["rng_state"]
-    else:
-        if os.path.exists(ck_path):
-            raise ConfigError(f"{out} already holds an evolution ({CHECKPOINT}); use --resume {out} to continue "
-                              f"it or choose another --out")
-        rng = np.random.Generator(np.random.PCG64(cfg["seed"]))
-        p = ga_params(cfg)
-        pop = ga.random_population(rng, p)
-        state = {"config": cfg, "history": [], "next_generation": 0, "next_population": [str(g) for g in pop],
-                 "next_roles": ["random"] * len(pop), "next_carried": [None] * len(pop),
-                 "rng_state": _state_to_json(rng.bit_generator.state)}
-        if os.path.exists(os.path.join(out, PARTIAL)):
-            os.remove(os.path.join(out, PARTIAL))
+    With ``resume``, ``cfg`` holds only overrides (``generations``).  ``stop_after``: return after
+    this many generations of this call (tests)."""
+    ck, rng = resume_run(out, cfg) if resume else start_run(cfg, out)
+    cfg = ck.config
     atomic_write(os.path.join(out, CONFIG_OUT), json.dumps(cfg, indent=1))
-    p = ga_params(cfg)
-    log = open(os.path.join(out, "evolve.log"), "a")
-    start_gen = state["next_generation"]
-    n_gen = cfg["generations"]
-    keep = cfg["survivor_fitness"] == "keep"
-    todo_total = sum(1 for _ in range(start_gen, n_gen)) * cfg["population"]
-    prog = Progress(todo_total, progress, log)
-    log.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} {'resume' if resume else 'start'} generation {start_gen} "
-              f"of {n_gen}; config {json.dumps(cfg)}\n")
-    log.flush()
+    if resume:
+        write_tables(out, ck.history)           # the tables always match the checkpoint
+    gens = list(range(ck.next_generation, cfg["generations"]))
+    meter = Progress(len(gens) * cfg["population"], progress)
+    if stop_after is not None:
+        gens = gens[:stop_after]
+    log = RunLog(out, progress)
+    log.line(f"{'resume' if resume else 'start'} generation {ck.next_generation} of {cfg['generations']}; "
+             f"config {json.dumps(cfg)}")
     closer = lambda: None
-    if executor is None and start_gen < n_gen:
-        executor, closer = make_executor(cfg, workers, scheduler)
-    fit_name = cfg["fitness"]
-    done_here = 0
     try:
-        for gen in range(start_gen, n_gen):
-            tg = time.perf_counter()
-            pop = state["next_population"]
-            roles = state["next_roles"]
-            carried = state["next_carried"]
-            seeds = [individual_seed(cfg["seed"], gen, i) for i in range(len(pop))]
-            results: list = [None] * len(pop)
-            if keep:
-                for i, c in enumerate(carried):
-                    if c is not None:
-                        results[i] = c
-            partial = _read_partial(out, gen)
-            for i in range(len(pop)):
-                if results[i] is None and (i, seeds[i], pop[i]) in partial:
-                    results[i] = partial[(i, seeds[i], pop[i])]
-            todo = [i for i in range(len(pop)) if results[i] is None]
-            # largest morphologies first (cost ~ cells): the generation does not end on one long
-            # evaluation while the other workers idle; results are stored by index, so the order
-            # changes nothing else
-            todo.sort(key=lambda i: -Genome.parse(pop[i]).n_cells)
-            window = max_in_flight(executor)
-            with open(os.path.join(out, PARTIAL), "a") as pf:
-                ndone = len(pop) - len(todo)
-                pend: dict = {}
-                nxt = 0
-                while nxt < len(todo) or pend:
-                    # keep at most `window` evaluations in flight: a kill loses only those
-                    while nxt < len(todo) and len(pend) < window:
-                        i = todo[nxt]
-                        pend[executor.submit(evaluate_one, fit_name, pop[i], seeds[i], cfg)] = i
-                        nxt += 1
-                    finished, _ = wait(list(pend), return_when=FIRST_COMPLETED)
-                    for f in finished:
-                        i = pend.pop(f)
-                        results[i] = f.result()
-                        pf.write(json.dumps({"generation": gen, "index": i, "seed": seeds[i], "genome": pop[i],
-                                             "result": results[i]}) + "\n")
-                        pf.flush()
-                        ndone += 1
-                        fs = [r["F"] for r in results if r is not None]
-                        prog.update(gen, n_gen, ndone, len(pop), max(fs), float(np.mean(fs)))
-            fs = [r["F"] for r in results]
-            hist = {"generation": gen, "population": pop, "roles": roles, "seeds": seeds, "results": results}
-            state["history"].append(hist)
-            new, new_roles = ga.next_generation(rng, [Genome.parse(g) for g in pop], fs, p,
-                                                [r.get("direction", float("nan")) for r in results])
-            order = ga.rank(fs)
-            state["next_generation"] = gen + 1
-            state["next_population"] = [str(g) for g in new]
-            state["next_roles"] = new_roles
-            state["next_carried"] = [results[order[k]] if k < p.survivors else None for k in range(len(new))]
-            state["rng_state"] = _state_to_json(rng.bit_generator.state)
-            state["config"] = cfg
-            atomic_write(ck_path, json.dumps(state))
-            open(os.path.join(out, PARTIAL), "w").close()
-            write_tables(out, state["history"])
-            top = sorted(fs, reverse=True)[:max(1, int(round(0.2 * len(fs))))]
-            msg = (f"generation {gen} done in {time.perf_counter() - tg:.1f} s: best F {max(fs):.5g} "
-                   f"({pop[order[0]]}), mean F {np.mean(fs):.5g}, top-20% mean {np.mean(top):.5g}")
-            log.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} {msg}\n")
-            log.flush()
-            if progress:
-                sys.stderr.write("\n" + msg + "\n")
-            done_here += 1
-            if stop_after is not None and done_here >= stop_after:
-                break
+        if gens and executor is None:
+            executor, closer = make_executor(cfg, workers, scheduler)
+        for _ in gens:
+            t0 = time.perf_counter()
+            seeds, results = evaluate_generation(ck, executor, out, meter)
+            advance(ck, seeds, results, rng)
+            save_generation(out, ck)
+            log.line(generation_summary(ck.history[-1], time.perf_counter() - t0), echo=True)
     finally:
         closer()
         log.close()
-    if plots and state["next_generation"] >= n_gen:
+    if plots and ck.finished:
         plot(out)
-    return state
+    return ck
 
 
 # ---------------------------------------------------------------------- figures
+GENERATIONS_COLUMNS = ("generation", "genome", "F", "D", "sigma")
+
+
 def read_generations(out: str) -> list:
-    """[(generation, [(genome, F, D, sigma)...])...] from generations.csv."""
+    """[(generation, [(genome, F, D, sigma)...])...] from ``out``/generations.csv; :class:`ConfigError`
+    (``file:line``) for a folder that is not an evolution's or a damaged table."""
+    path = os.path.join(out, "generations.csv")
+    if not os.path.isdir(out):
+        what = "is a file" if os.path.exists(out) else "does not exist"
+        raise ConfigError(f"{out}: {what}; --plot takes the --out folder of a cpm evolve run")
+    if not os.path.exists(path):
+        raise ConfigError(f"{out}: not an evolution folder (no generations.csv); --plot takes the --out folder "
+                          f"of a cpm evolve run")
     by: dict = {}
-    with open(os.path.join(out, "generations.csv")) as f:
-        for row in csv.DictReader(f):
-            by.setdefault(int(row["generation"]), []).append((row["genome"], float(row["F"]), float(row["D"]),
-                                                              float(row["sigma"])))
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = csv.DictReader(f)
+            missing = [c for c in GENERATIONS_COLUMNS if c not in (rows.fieldnames or [])]
+            if missing:
+                raise ConfigError(f"{path}:1: the header lacks the column(s) {', '.join(missing)} of a cpm evolve "
+                                  f"table; it is not one, or it was damaged (cpm evolve --resume rewrites it)")
+            for row in rows:
+                n = rows.line_num
+                try:
+                    g, genome = int(row["generation"]), str(Genome.parse(row["genome"]))
+                    vals = tuple(float(row[k]) for k in ("F", "D", "sigma"))
+                except (TypeError, ValueError) as e:
+                    raise ConfigError(f"{path}:{n}: not a row of a cpm evolve table ({e}); the file was damaged "
+                                      f"(cpm evolve --resume rewrites it from the checkpoint)") from None
+                by.setdefault(g, []).append((genome, *vals))
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not UTF-8 text; it is not a cpm evolve table") from None
+    except csv.Error as e:
+        raise ConfigError(f"{path}: not a readable table ({e})") from None
     return sorted(by.items())
 
 

@@ -33,17 +33,18 @@ import atexit
 import dataclasses
 import importlib.util
 import math
-import multiprocessing
 import os
 import sys
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Optional, Sequence
 
 import numpy as np
 
 from cpm.rng import derive_seed
+from cpm.tasks import InlineExecutor, Task, process_pool
+from cpm.tasks import run_tasks as _run
 
 from . import metrics as M
 from .resolution import check_resolution, rescale_model, steppable_params
@@ -277,11 +278,6 @@ def default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _mp_context():
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-
-
 def _worker_init():
     # a worker forked from a warm parent has everything loaded already; a spawned one loads here
     warm_up()
@@ -293,7 +289,7 @@ def pool(jobs: Optional[int] = None) -> Executor:
     ex = _POOLS.get(jobs)
     if ex is None:
         warm_up()
-        ex = ProcessPoolExecutor(max_workers=jobs, mp_context=_mp_context(), initializer=_worker_init)
+        ex = process_pool(jobs, initializer=_worker_init)
         _POOLS[jobs] = ex
     return ex
 
@@ -307,31 +303,66 @@ def shutdown_pools():
 atexit.register(shutdown_pools)
 
 
+def executor_for(tasks: Sequence[RunTask], jobs: Optional[int] = None, executor: Optional[Executor] = None):
+    """The executor :func:`run_tasks` uses: ``executor`` if given, this process for ``jobs`` 1 or one
+    task (kernels loaded here first), else the kept pool of ``jobs`` processes."""
+    jobs = default_jobs() if jobs is None else int(jobs)
+    if executor is not None:
+        return executor
+    if jobs <= 1 or len(tasks) <= 1:
+        for t in tasks:
+            warm_up(t.cc3d_version, "exact" if t.count_violations else t.sampler)
+        return InlineExecutor()
+    return pool(jobs)
+
+
 def run_tasks(tasks: Sequence[RunTask], jobs: Optional[int] = None, executor: Optional[Executor] = None,
-              progress: Optional[Callable[[int, int], None]] = None) -> list:
-    """Run tasks (in order of completion internally), returning results in task order."""
+              progress: Optional[Callable[[int, int], None]] = None, store=None) -> list:
+    """Run tasks through :func:`cpm.tasks.run_tasks` (in order of completion internally),
+    returning results in task order.  ``progress(done, total)`` after each run; ``store`` (a
+    :mod:`cpm.tasks` store of :func:`encode_result` values) keeps them on disk, keyed by
+    :func:`task_key`."""
     tasks = list(tasks)
     if not tasks:
         return []
-    jobs = default_jobs() if jobs is None else int(jobs)
-    out: list = [None] * len(tasks)
-    if executor is None and (jobs <= 1 or len(tasks) == 1):
-        for k, t in enumerate(tasks):
-            warm_up(t.cc3d_version, "exact" if t.count_violations else t.sampler)
-            out[k] = run_task(t)
-            if progress:
-                progress(k + 1, len(tasks))
-        return out
-    ex = executor or pool(jobs)
-    futs = {ex.submit(run_task, t): k for k, t in enumerate(tasks)}
-    from concurrent.futures import as_completed
-    done = 0
-    for f in as_completed(futs):
-        out[futs[f]] = f.result()
-        done += 1
-        if progress:
-            progress(done, len(tasks))
-    return out
+    keyed = [Task(task_key(t) if store is not None else str(k), run_task, (t,)) for k, t in enumerate(tasks)]
+    tick = None
+    if progress:
+        def tick(t):
+            if t.done > t.cached:
+                progress(t.done, t.total)
+    got = _run(keyed, executor_for(tasks, jobs, executor), store=store, progress=tick)
+    return [got[t.key] for t in keyed]
+
+
+def task_key(t: RunTask) -> str:
+    """A file-name safe key naming everything a run's result depends on (the tag excluded)."""
+    d = dataclasses.asdict(t)
+    d.pop("tag")
+    text = ",".join(f"{k}={d[k]}" for k in sorted(d))
+    import hashlib
+    return f"run-{t.genome}-s{t.seed}-{hashlib.sha256(text.encode()).hexdigest()[:16]}"
+
+
+def encode_result(r: RunResult) -> dict:
+    """A RunResult as JSON (arrays as shape + row-major values: float64 round-trips exactly)."""
+    d = {}
+    for f in dataclasses.fields(r):
+        v = getattr(r, f.name)
+        d[f.name] = {"shape": list(v.shape), "values": v.ravel().tolist()} if isinstance(v, np.ndarray) else v
+    return d
+
+
+def decode_result(d: dict) -> RunResult:
+    kw = {}
+    for f in dataclasses.fields(RunResult):
+        v = d[f.name]
+        if f.name in ("vectors", "initial", "final", "tracks"):
+            v = np.asarray(v["values"], dtype=np.float64).reshape(v["shape"])
+        elif f.name == "disconnected":
+            v = [tuple(x) for x in v]
+        kw[f.name] = v
+    return RunResult(**kw)
 
 
 # ---------------------------------------------------------------------- evaluations

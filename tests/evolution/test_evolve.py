@@ -97,8 +97,9 @@ def test_bad_config_via_cli(tmp_path, capsys):
     from cpm.cli import main
     bad = tmp_path / "bad.yaml"
     bad.write_text("align: sideways\n")
-    assert main(["evolve", str(bad), "--out", str(tmp_path / "o")]) == 2
-    assert "align: 'sideways'; allowed values: none, direction, overlap" in capsys.readouterr().err
+    assert main(["evolve", str(bad), "--out", str(tmp_path / "o")]) == 1          # bad input: exit 1
+    assert f"{bad}:1: align: 'sideways'; allowed values: none, direction, overlap" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
 
 
 def _csv(d):
@@ -112,9 +113,9 @@ def test_same_result_with_1_and_2_workers(tmp_path):
     E.run(cfg, str(tmp_path / "b"), workers=2, progress=False, plots=False)
     assert _csv(tmp_path / "a") == _csv(tmp_path / "b")
     ck = E.load_checkpoint(str(tmp_path / "a"))
-    assert ck["next_generation"] == 3 and len(ck["history"]) == 3
-    h = ck["history"][0]
-    assert len(h["results"][0]["vectors"]) == cfg["runs"] and "rng_state" in ck
+    assert ck.next_generation == 3 and len(ck.history) == 3
+    h = ck.history[0]
+    assert len(h.results[0]["vectors"]) == cfg["runs"] and ck.rng_state["bit_generator"] == "PCG64"
 
 
 def _need_local_dask():
@@ -151,9 +152,9 @@ def test_real_simulation_same_with_dask(tmp_path):
 def test_keep_survivor_fitness(tmp_path):
     cfg = stub_cfg(survivor_fitness="keep")
     ck = E.run(cfg, str(tmp_path / "k"), workers=1, progress=False, plots=False)
-    h0, h1 = ck["history"][0], ck["history"][1]
-    order = ga.rank([r["F"] for r in h0["results"]])
-    assert [r["F"] for r in h1["results"][:6]] == [h0["results"][i]["F"] for i in order[:6]]
+    h0, h1 = ck.history[0], ck.history[1]
+    order = ga.rank([r["F"] for r in h0.results])
+    assert [r["F"] for r in h1.results[:6]] == [h0.results[i]["F"] for i in order[:6]]
 
 
 def test_in_process_resume_equals_uninterrupted(tmp_path):
@@ -177,7 +178,7 @@ def test_sigkill_and_resume_equals_uninterrupted(tmp_path):
     args = ["evolve", CONFIG, "--generations", "4", "--workers", "1", "--quiet"]
     cfg = E.load_config(CONFIG, {"fitness": "stub", "generations": 4})
     E.run(cfg, full, workers=1, progress=False, plots=False)
-    first = len(E.load_checkpoint(full)["history"][0]["population"])
+    first = len(E.load_checkpoint(full).history[0].population)
     counter = str(tmp_path / "evaluations")
     p = _cpm(args + ["--out", cut], env={E.FITNESS_ENV: "stub", "CPM_EVOLVE_STUB_COUNTER": counter,
                                          "CPM_EVOLVE_STUB_HANG_AFTER": str(first + 5)},
@@ -196,7 +197,7 @@ def test_sigkill_and_resume_equals_uninterrupted(tmp_path):
     assert lines == 5                                         # the gate held the sixth evaluation
     os.killpg(p.pid, signal.SIGKILL)                          # the run and its worker processes
     p.wait()
-    done = E.load_checkpoint(cut)["next_generation"]
+    done = E.load_checkpoint(cut).next_generation
     assert 1 <= done < 4                                     # killed after the first checkpoint, before the end
     q = _cpm(["evolve", "--resume", cut, "--workers", "1", "--quiet"], env={E.FITNESS_ENV: "stub"})
     out, err = q.communicate(timeout=120)
@@ -228,7 +229,7 @@ def test_real_simulation_smoke(tmp_path):
     assert cfg["fitness"] == "simulation" or os.environ.get(E.FITNESS_ENV)
     assert (cfg["survivors"], cfg["children"], cfg["random"]) == (2, 2, 0)
     ck = E.run(cfg, str(tmp_path / "r"), workers=1, progress=False)
-    res = ck["history"][0]["results"]
+    res = ck.history[0].results
     assert len(res) == 4 and all(np.isfinite(r["F"]) and len(r["vectors"]) == 1 for r in res)
-    assert len(ck["next_population"]) == 4
+    assert len(ck.next_population) == 4
     assert os.path.exists(tmp_path / "r" / "fig5_fitness.png")
