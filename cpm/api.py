@@ -104,22 +104,39 @@ def run(sim: Simulation, steps: Optional[int] = None, out: Optional[str] = None,
         r.progress, r.snapshot_every, r.snapshot = progress, every, snap
         if steps is not None:
             r.steps = int(steps)
-    result = r.run()
+    from cpm.interrupts import RunInterrupted, shielded
+    try:
+        result = r.run()
+    except RunInterrupted as e:            # keep the last frame of an interrupted run too
+        if snap is not None and e.result is not None:
+            with shielded():
+                snap.finish(e.result.mcs)
+        raise
     if snap is not None:
         snap.finish(result.mcs)
     return result
 
 
 def write_outputs(sim, result, out, extra=None) -> dict:
+    """summary.json, cells.csv and field.png of a run (also of an interrupted one: its
+    summary says ``"interrupted": true``).  Signals wait until the files are written."""
+    from cpm.interrupts import shielded
+    with shielded():
+        return _write_outputs(sim, result, out, extra)
+
+
+def _write_outputs(sim, result, out, extra=None) -> dict:
     from cpm.io import outputs
     outputs.ensure_dir(out)
+    # the summary first: it is the smallest file and says how far the run got
+    summary = outputs.write_summary(sim, result, os.path.join(out, "summary.json"), extra)
     outputs.write_cells_csv(sim, os.path.join(out, "cells.csv"))
     if sim.lattice.dims[2] >= 1:
         m = sim.model
         label = m.source_file or (m.project.path if getattr(m, "project", None) is not None else None) or "model"
-        outputs.render_field(sim, os.path.join(out, "field.png"),
-                             title=f"{os.path.basename(label)} — MCS {sim.mcs + 1}")
-    return outputs.write_summary(sim, result, os.path.join(out, "summary.json"), extra)
+        mcs = result.mcs if result is not None else sim.mcs + 1
+        outputs.render_field(sim, os.path.join(out, "field.png"), title=f"{os.path.basename(label)} — MCS {mcs}")
+    return summary
 
 
 def run_project(path, out=None, sampler: str = "boundary", seed: Optional[int] = None, steps: Optional[int] = None,

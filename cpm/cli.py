@@ -1,11 +1,21 @@
 """The ``cpm`` command.  Each subcommand lives in ``cpm/commands/<name>.py`` and exposes
 ``add_arguments(parser)`` and ``main(args) -> int``; adding a command is one file plus
-one entry in ``COMMANDS``."""
+one entry in ``COMMANDS``.
+
+The failure policy of every command is implemented here (docs/cli.md): a bad command line
+is one line and exit 2; a bad model or input (:data:`INPUT_ERRORS`) one message and exit 1;
+SIGINT/SIGTERM exit 130/143 (runs stop at an MCS and keep their outputs, see
+``cpm.interrupts``); anything unexpected one line naming the command and exit 1, with the
+traceback only under ``cpm --debug``.
+"""
 from __future__ import annotations
 
 import argparse
 import importlib
 import sys
+import traceback
+
+DEBUG = False          # cpm --debug: full tracebacks (also of the user's own errors)
 
 COMMANDS = {
     "run": "Run a CC3DML model (.xml) or CompuCell3D project (.cc3d)",
@@ -20,30 +30,98 @@ COMMANDS = {
 }
 
 
+def _shared_options() -> dict:
+    """Options that mean the same on every command, checked by one type (cpm/commands/options.py).
+    Applied by name to each command's options declared as plain ``int`` (or untyped, for
+    --cc3d-version), so no command accepts a value another one refuses."""
+    from cpm.commands import options as o
+    return {"--steps": o.nonnegative_int, "--snapshot-every": o.nonnegative_int, "--seed": o.seed,
+            "--zone": o.positive_int, "--workers": o.positive_int, "--jobs": o.positive_int,
+            "--runs": o.positive_int, "--cycles": o.positive_int, "--population": o.positive_int,
+            "--cc3d-version": o.cc3d_version}
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (exit 2): ``cpm run: error: argument --steps: ...``."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     import cpm
-    p = argparse.ArgumentParser(prog="cpm", description="CompuCell3D-compatible Cellular Potts simulator")
+    p = Parser(prog="cpm", description="CompuCell3D-compatible Cellular Potts simulator",
+               epilog="Exit status: 0 success, 1 bad model or input, 2 bad command line, 130/143 interrupted "
+                      "(SIGINT/SIGTERM). See docs/cli.md.")
     p.add_argument("--version", action="version", version=f"cpm {cpm.__version__}")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    shared = _shared_options()
     for name, help_ in COMMANDS.items():
         sp = sub.add_parser(name, help=help_, description=help_)
         mod = importlib.import_module(f"cpm.commands.{name}")
         mod.add_arguments(sp)
+        sp.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="show the traceback of an unexpected error (also: cpm --debug COMMAND)")
+        for action in sp._actions:
+            for opt in action.option_strings:
+                if opt in shared and (action.type is int or (action.type is None and opt == "--cc3d-version")):
+                    action.type = shared[opt]
         sp.set_defaults(_module=mod)
     return p
 
 
+def _input_errors() -> tuple:
+    """Exceptions that mean "the model or an input file is wrong": their message is the report."""
+    from cc3dml.errors import ModelErrors
+    from cpm.io.concentration import ConcentrationFileError
+    from cpm.io.outputs import OutputFolderError
+    from cpm.io.pif import PifError
+    from cpm.io.trace import TraceError
+    return (ModelErrors, OutputFolderError, TraceError, PifError, ConcentrationFileError)
+
+
+def _message(e) -> str:
+    render = getattr(e, "render", None)
+    return render() if callable(render) else f"error: {e}"
+
+
 def main(argv=None) -> int:
+    from cpm import interrupts
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "command", None):
         parser.print_help()
         return 2
+    name = f"cpm {args.command}"
+    global DEBUG
+    debug = DEBUG = bool(getattr(args, "debug", False))
+    previous = interrupts.install()
     try:
         return int(args._module.main(args) or 0)
+    except interrupts.RunInterrupted as e:
+        print(f"\n{name}: interrupted by {e.name}", file=sys.stderr)
+        return e.exit_code
     except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
+        print(f"\n{name}: interrupted", file=sys.stderr)
         return 130
+    except _input_errors() as e:
+        if debug:
+            traceback.print_exc()
+        print(_message(e), file=sys.stderr)
+        return 1
+    except BrokenPipeError:            # e.g. `cpm measure --list | head`
+        return 1
+    except Exception as e:             # last resort: one line, the traceback only with --debug
+        if debug:
+            traceback.print_exc()
+        what = str(e).strip().splitlines()[0][:300] if str(e).strip() else ""
+        print(f"{name}: unexpected error: {type(e).__name__}" + (f": {what}" if what else ""), file=sys.stderr)
+        if not debug:
+            print(f"(run with --debug for the traceback: cpm --debug {args.command} ...)", file=sys.stderr)
+        return 1
+    finally:
+        interrupts.restore(previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

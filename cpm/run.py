@@ -31,11 +31,13 @@ Steppables are any objects with ``start/step/finish/on_stop``, ``frequency`` and
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
+from cpm import interrupts
 from cpm.simulation import Simulation
 
 
@@ -51,6 +53,7 @@ class RunResult:
     seconds: float = 0.0               # wall time of the MCS loop, compilation excluded
     replay: object = None              # ReplayResult for TestRun scenes
     trace_path: Optional[str] = None
+    interrupted: Optional[str] = None  # signal name ("SIGINT", "SIGTERM") when a signal stopped the run
 
 
 class Runner:
@@ -120,13 +123,43 @@ class Runner:
         self.current = None
 
     def run(self) -> RunResult:
+        """Run the schedule.  A signal (see :mod:`cpm.interrupts`) stops it before the next MCS:
+        no finish()/on_stop(), and :class:`~cpm.interrupts.RunInterrupted` is raised carrying
+        this run's result (so the caller can write the run folder)."""
         sim = self.sim
         potts = sim.model.potts
         res = self.result
+        # the recorded trace is read (and checked) before anything runs: a missing or broken
+        # file is one message, not a failure after the steppables' start()
+        self._replay_trace = self._read_replay_trace() if potts.test_run else None
+        self._t_loop = time.perf_counter()
         if potts.test_output_generate and sim.output_dir:
             os.makedirs(sim.output_dir, exist_ok=True)
             res.trace_path = os.path.join(sim.output_dir, "potts_data_output.csv")
             sim.start_trace(res.trace_path)
+        try:
+            interrupts.clear()
+            with interrupts.deferring():
+                self._schedule(res)
+        except KeyboardInterrupt as e:            # a second signal, or Python's own Ctrl-C
+            if not res.seconds:
+                res.seconds = time.perf_counter() - self._t_loop
+            ri = e if isinstance(e, interrupts.RunInterrupted) else interrupts.RunInterrupted(signal.SIGINT)
+            res.interrupted = ri.name
+            if ri.result is None:
+                ri.result = res
+            if ri is e:
+                raise
+            raise ri from None
+        finally:
+            sim.stop_trace()
+        if res.interrupted:
+            raise interrupts.RunInterrupted(signal.Signals[res.interrupted], result=res)
+        return res
+
+    def _schedule(self, res: RunResult) -> None:
+        sim = self.sim
+        potts = sim.model.potts
         replay_pending = bool(potts.test_run)
         before = [s for s in self.steppables if getattr(s, "runBeforeMCS", 0)]
         after = [s for s in self.steppables if not getattr(s, "runBeforeMCS", 0)]
@@ -134,16 +167,20 @@ class Runner:
         for s in ordered:
             self._check_frequency(s)
         acting = [s for s in ordered if self._acts(s)]       # steppables whose step() does something
-        t_loop = time.perf_counter()
+        t_loop = self._t_loop = time.perf_counter()
         try:
             for s in ordered:
                 self._call(s, "start", -1)
                 if hasattr(s, "add_steering_panel"):
                     self._call(s, "add_steering_panel", -1)
-            t_loop = time.perf_counter()
+            t_loop = self._t_loop = time.perf_counter()
             mcs = 0
             broke = False
             while mcs < self.steps:
+                if interrupts.pending() is not None:    # a signal: stop here, no finish()/on_stop()
+                    res.interrupted = signal.Signals(interrupts.pending()).name
+                    res.seconds = time.perf_counter() - t_loop
+                    return
                 if self.stop_requested:       # tested only before an MCS, as CompuCell3D's main_loop:
                     broke = True              # a stop asked for in the last MCS still ends in finish()
                     break
@@ -196,11 +233,11 @@ class Runner:
         finally:
             if not res.seconds:
                 res.seconds = time.perf_counter() - t_loop
-            sim.stop_trace()
-        return res
 
-    def _replay(self):
-        from cpm.io.trace import read_trace, replay
+    def _read_replay_trace(self):
+        """The <TestRun/> scene's recorded trace (potts_data_output.csv beside the project or
+        model); :class:`cpm.io.trace.TraceError` names the file when it is missing or broken."""
+        from cpm.io.trace import TraceError, read_trace
         sim = self.sim
         path = sim.model.potts_trace_path if hasattr(sim.model, "potts_trace_path") else None
         if path is None:
@@ -208,9 +245,16 @@ class Runner:
                 os.path.dirname(sim.model.source_file or ".")
             path = os.path.join(base, "potts_data_output.csv")
         if not os.path.exists(path):
-            raise TraceMismatch(f"<TestRun/>: no recorded trace at {path}")
+            raise TraceError(f"{path}: <TestRun/> replays CompuCell3D's recorded trace, but there is no "
+                             f"potts_data_output.csv here (record one with <TestOutputGenerate/> in CompuCell3D)")
+        return read_trace(path)
+
+    def _replay(self):
+        from cpm.io.trace import replay
+        sim = self.sim
         t0 = time.perf_counter()
-        trace = read_trace(path)          # replay() runs the before-sweep hooks itself
+        trace = getattr(self, "_replay_trace", None) or self._read_replay_trace()
+        # replay() runs the before-sweep hooks itself
         r = replay(sim, trace, energy_tol=getattr(sim, "trace_tolerances", None))
         sim.sweep_seconds += time.perf_counter() - t0
         sim.stats.evaluated += r.checked

@@ -41,6 +41,7 @@ class RunOptions:
     quiet: bool = True
     snapshot_every: int = 0                # frames (cpm/io/frames.py) every N MCS
     png_every: int = 0                     # PNGs of the cell field every N MCS
+    warnings: bool = False                 # print the model's warnings even when quiet (cpm run does)
 
 
 #: defaults for runs started from a script (``cpm exec`` sets them from its options)
@@ -112,6 +113,7 @@ class PersistentGlobals:
         self.result = None                      # cpm.run.RunResult
         self.summary = None                     # summary.json content
         self.error = None                       # (exception, where) when a steppable raised
+        self.interrupted = None                 # cpm.interrupts.RunInterrupted when a signal stopped the run
         self.warned = set()
         self.run_called = False
         self.model_only = False                 # load_project_model: stop in run() with the model
@@ -292,7 +294,7 @@ def run():
     if pg.model_only:
         raise ModelCaptured(model)
     for w in getattr(model, "warnings", []) or []:
-        if not opts.quiet:
+        if opts.warnings or not opts.quiet:
             print(f"warning: {w}", file=sys.stderr)
     out = opts.out
     sim = api.simulation(model, sampler=opts.sampler, seed=opts.seed, cc3d_version=opts.cc3d_version,
@@ -322,6 +324,13 @@ def run():
         progress = api.ProgressBar() if opts.progress and not opts.quiet else None
         pg.result = api.run(sim, out=out, progress=progress, snapshot_every=opts.snapshot_every, runner=runner,
                             png_every=opts.png_every)
+    except KeyboardInterrupt as e:         # SIGINT/SIGTERM (cpm.interrupts): keep the run folder
+        from cpm.interrupts import RunInterrupted
+        pg.interrupted = e if isinstance(e, RunInterrupted) else RunInterrupted()
+        pg.result = getattr(e, "result", None) or runner.result
+        if out:
+            write_run_folder(pg, out, time.perf_counter() - t0)
+        raise
     except BaseException as e:
         pg.result = runner.result
         pg.error = (e, stage or _where(runner) or "the simulation (engine or steering)")
@@ -357,6 +366,8 @@ def write_run_folder(pg, out, wall=None):
     if pg.simulation_file_name:
         extra["project"] = str(pg.simulation_file_name)
     extra.update(error_fields(pg))
+    if pg.interrupted is not None:
+        extra.update({"interrupted": True, "signal": pg.interrupted.name})
     pg.summary = api.write_outputs(session.sim, pg.result, out, extra)
     write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
     return pg.summary

@@ -119,7 +119,10 @@ def exec_project(cc3d_path):
 
 # ----------------------------------------------------------------------------- error reports
 def user_traceback(e) -> str:
-    """The traceback without this package's own frames (unless every frame is ours)."""
+    """The traceback without this package's own frames (unless every frame is ours; all
+    frames under ``cpm --debug``)."""
+    if getattr(sys.modules.get("cpm.cli"), "DEBUG", False):
+        return "".join(traceback.format_exception(type(e), e, e.__traceback__))
     frames = traceback.extract_tb(e.__traceback__)
     user = [f for f in frames if not os.path.abspath(f.filename).startswith(_OWN_DIRS)]
     lines = ["Traceback (most recent call last):\n"]
@@ -140,16 +143,23 @@ def report_error(e, pg, stream=None) -> None:
 
 
 # ----------------------------------------------------------------------------- cpm run
+def input_errors() -> tuple:
+    from cpm.cli import _input_errors
+    return _input_errors()
+
+
 def run_project(path, args, out) -> int:
-    """``cpm run project.cc3d`` for a project with Python: exit status."""
+    """``cpm run project.cc3d`` for a project with Python: exit status.  The run folder ``out``
+    was prepared by the caller (cpm.io.outputs.prepare_run_folder)."""
     from cc3dml.errors import ModelErrors
+    from cpm.interrupts import RunInterrupted
     from .compat import aliases
     from .returns import write_return_object
 
     opts = setup.RunOptions(sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
                             steps=args.steps, out=out, progress=not args.quiet, quiet=args.quiet,
                             snapshot_every=args.snapshot_every or 0,
-                            png_every=getattr(args, "png_every", 0) or 0)
+                            png_every=getattr(args, "png_every", 0) or 0, warnings=True)
     t0 = time.perf_counter()
     with aliases():
         setup.resetGlobals()
@@ -166,7 +176,21 @@ def run_project(path, args, out) -> int:
             if pg.run_called and pg.session is not None:
                 write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
             return code
+        except RunInterrupted as e:
+            if pg.session is None:
+                raise                                  # nothing ran yet: cpm.cli reports it
+            from cpm.commands.run import interrupted_line
+            steps = pg.session.runner.steps if pg.session.runner is not None else "?"
+            if not args.quiet and pg.summary is not None:
+                from cpm.commands.run import print_summary
+                print_summary(pg.summary, out, time.perf_counter() - t0)
+            print(interrupted_line(e if e.result is not None else RunInterrupted(e.signum, pg.result),
+                                   steps, out, not args.quiet), file=sys.stderr)
+            return e.exit_code
         except Exception as e:
+            if isinstance(e, input_errors()):         # ours (a broken trace or PIF file), not the script's
+                print(getattr(e, "render", lambda: str(e))(), file=sys.stderr)
+                return 1
             report_error(e, pg)
             if pg.run_called and pg.session is not None and pg.error is None:
                 # the simulation finished, the script failed afterwards: keep what was computed

@@ -16,20 +16,21 @@ import time
 
 
 def add_arguments(p):
+    from cpm.commands import options as o
     p.add_argument("genome", nargs="?", help="genome string or named genome (see --list)")
-    p.add_argument("--runs", "-K", type=int, default=4, help="independent runs K (default 4)")
-    p.add_argument("--cycles", "-T", type=int, default=10, help="actuation cycles T per run (default 10)")
+    p.add_argument("--runs", "-K", type=o.positive_int, default=4, help="independent runs K (default 4)")
+    p.add_argument("--cycles", "-T", type=o.positive_int, default=10, help="actuation cycles T per run (default 10)")
     p.add_argument("--layout", choices=["cartesian", "hex"], default="cartesian", help="cell layout (default cartesian)")
     p.add_argument("--scale", type=int, choices=[1, 2, 3], default=1,
                    help="expand each gene into a scale×scale block of cells (default 1)")
-    p.add_argument("--zone", type=int, default=None,
+    p.add_argument("--zone", type=o.positive_int, default=None,
                    help="side (px) of each replicate's walled zone (default 400, the authors' value)")
-    p.add_argument("--zones-per-lattice", type=int, default=1,
+    p.add_argument("--zones-per-lattice", type=o.positive_int, default=1,
                    help="replicates sharing one lattice (1, 4, 9...; default 1, the fastest)")
-    p.add_argument("--cc3d-version", default=None,
+    p.add_argument("--cc3d-version", type=o.cc3d_version, default=None,
                    help="CompuCell3D semantics (default: the project's 4.2.4; 4.8: no MCS-0 sweep, Connectivity 64)")
-    p.add_argument("--seed", type=int, default=0, help="master seed (run l uses derive_seed(seed, l); default 0)")
-    p.add_argument("--jobs", "-j", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--seed", type=o.seed, default=0, help="master seed (run l uses derive_seed(seed, l); default 0)")
+    p.add_argument("--jobs", "-j", type=o.positive_int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--sampler", choices=["boundary", "exact"], default="boundary",
                    help="Metropolis sampler (default boundary: cost follows cell boundaries)")
     p.add_argument("--per-cell-steppables", action="store_true",
@@ -37,7 +38,10 @@ def add_arguments(p):
     p.add_argument("--count-violations", action="store_true",
                    help="count accepted Connectivity-violating copies (exact sampler; slow, use a small --zone)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
-    p.add_argument("--out", help="write data (measure.json, vectors.csv, tracks.csv) and the two figures here")
+    p.add_argument("--out", help="write data (measure.json, vectors.csv, tracks.csv) and the two figures here "
+                                 "(a new or empty folder, see --overwrite)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the measurement already in --out (its files are removed first)")
     p.add_argument("--list", action="store_true", help="list the named genomes and exit")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress on stderr")
 
@@ -95,8 +99,12 @@ def write_outputs(ev, out: str, genome, title: str, label: str = "") -> list:
 
 
 def main(args) -> int:
+    """The --out folder is checked before anything runs; the result goes to stdout before any file
+    is written; a signal stops the workers and exits 130/143 (no partial metrics are written)."""
     from cpm.evolution.genome import DEFAULT_ZONE, GenomeError, resolve_genome
     from cpm.evolution.replicates import evaluate
+    from cpm.interrupts import RunInterrupted
+    from cpm.io.outputs import prepare_run_folder
     if args.list:
         return list_named()
     if not args.genome:
@@ -104,20 +112,67 @@ def main(args) -> int:
         return 2
     try:
         genome, name = resolve_genome(args.genome)
-        ev = evaluate(genome, runs=args.runs, cycles=args.cycles, layout=args.layout, scale=args.scale,
-                      zone=args.zone or DEFAULT_ZONE, zones_per_lattice=args.zones_per_lattice,
-                      cc3d_version=args.cc3d_version, seed=args.seed, jobs=args.jobs, sampler=args.sampler,
-                      vectorised=not args.per_cell_steppables, count_violations=args.count_violations,
-                      progress=None if args.json else _progress(args.quiet))
     except GenomeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    if args.out:
+        prepare_run_folder(args.out, args.overwrite, command="measure")
+    done = [0, args.runs]
+    show = None if args.json else _progress(args.quiet)
+
+    def progress(k, total):
+        done[:] = [k, total]
+        if show:
+            show(k, total)
+    try:
+        ev = evaluate(genome, runs=args.runs, cycles=args.cycles, layout=args.layout, scale=args.scale,
+                      zone=DEFAULT_ZONE if args.zone is None else args.zone, zones_per_lattice=args.zones_per_lattice,
+                      cc3d_version=args.cc3d_version, seed=args.seed, jobs=args.jobs, sampler=args.sampler,
+                      vectorised=not args.per_cell_steppables, count_violations=args.count_violations,
+                      progress=progress)
+    except GenomeError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except RunInterrupted as e:
+        stop_workers()
+        print(f"\ncpm measure: interrupted by {e.name} after {done[0]} of {done[1]} runs; no metrics written "
+              f"(D, σ and F need all of them)", file=sys.stderr)
+        return e.exit_code
     label = name or str(genome)
     title = (f"{label}: {genome.rows()}\n{args.layout}, scale {args.scale}, K = {ev.runs} runs, T = {ev.cycles} cycles, "
              f"CompuCell3D {ev.cc3d_version} semantics")
-    files = write_outputs(ev, args.out, genome, title, label) if args.out else []
+    print_result(ev, genome, name, label, args.json)
+    sys.stdout.flush()
+    if not args.out:
+        return 0
+    from cpm.interrupts import shielded
+    try:
+        with shielded():
+            files = write_outputs(ev, args.out, genome, title, label)
+    except OSError as e:
+        print(f"error: cannot write {args.out}: {e.strerror} ({e.filename}); the result above is complete",
+              file=sys.stderr)
+        return 1
+    if not args.json:
+        for f in files:
+            print(f"wrote {f}")
+    return 0
+
+
+def stop_workers() -> None:
+    """End the measurement's worker processes now (an interrupted measurement does not wait for
+    the runs in flight)."""
+    from cpm.evolution import replicates
+    for ex in list(replicates._POOLS.values()):
+        for proc in list((getattr(ex, "_processes", None) or {}).values()):
+            if proc.is_alive():
+                proc.terminate()
+    replicates.shutdown_pools()
+
+
+def print_result(ev, genome, name, label, as_json: bool) -> None:
     m = ev.metrics
-    if args.json:
+    if as_json:
         d = {"D_um": m.D_um, "sigma_deg": m.sigma_deg, "sigma_circular_deg": m.sigma_circular_deg, "F": m.F,
              "mean_direction_deg": m.mean_direction_deg, "vectors": ev.vectors.tolist(), "seconds": ev.seconds,
              "runs": ev.runs, "cycles": ev.cycles, "genome": str(genome), "name": name,
@@ -128,7 +183,7 @@ def main(args) -> int:
         if v:
             d["violations"] = {k: sum(x[k] for x in v) for k in v[0]}
         print(json.dumps(d))
-        return 0
+        return
     t = ev.timing()
     print(f"{label}  {genome.rows()}  ({ev.layout}, scale {ev.scale}, zone {ev.zone} px, "
           f"CompuCell3D {ev.cc3d_version} semantics, seed {ev.seed})")
@@ -142,6 +197,3 @@ def main(args) -> int:
         tot = {k: sum(x[k] for x in v) for k in v[0]}
         print(f"connectivity-violating copies accepted: {tot['accepted_violating']} of {tot['accepted']} accepted "
               f"({tot['evaluated_violating']} violating attempts evaluated)")
-    for f in files:
-        print(f"wrote {f}")
-    return 0

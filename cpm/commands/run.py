@@ -7,26 +7,43 @@ import time
 
 
 def add_arguments(p):
+    from cpm.commands import options as o
     p.add_argument("model", help="CC3DML .xml file or CompuCell3D .cc3d project")
-    p.add_argument("--steps", type=int, help="number of MCS (default: the model's Steps)")
-    p.add_argument("--seed", type=int, help="random seed (default: the model's RandomSeed, else random)")
+    p.add_argument("--steps", type=o.nonnegative_int, help="number of MCS (default: the model's Steps)")
+    p.add_argument("--seed", type=o.seed, help="random seed, 0 to 2**32-1 (default: the model's RandomSeed, else random)")
     p.add_argument("--sampler", choices=["exact", "boundary"], default="boundary",
                    help="exact: CompuCell3D's random stream attempt by attempt; boundary (default): "
                         "same dynamics in distribution, cost proportional to the cell boundaries")
-    p.add_argument("--cc3d-version", help="CompuCell3D semantics to apply (default: the project's version)")
-    p.add_argument("--out", help="output folder (default: ./out/<model name>)")
-    p.add_argument("--snapshot-every", type=int, default=0, metavar="N",
+    p.add_argument("--cc3d-version", type=o.cc3d_version,
+                   help="CompuCell3D semantics to apply, e.g. 4.2.4 (default: the project's version)")
+    p.add_argument("--out", help="output folder (default: ./out/<model name>); must be new or empty, "
+                                 "see --overwrite")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the run already in the output folder (its files are removed first)")
+    p.add_argument("--snapshot-every", type=o.nonnegative_int, default=0, metavar="N",
                    help="record a frame every N MCS and at the end (frames/, for cpm view, movie, export)")
-    p.add_argument("--png-every", type=int, default=0, metavar="N", help="write a PNG every N MCS (snapshots/)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    p.add_argument("--png-every", type=o.nonnegative_int, default=0, metavar="N",
+                   help="write a PNG every N MCS (snapshots/)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or summary (warnings are still shown)")
 
 
 def main(args) -> int:
+    """Load (errors: exit 1 before anything is written), prepare the run folder (before the first
+    MCS), run, write the outputs; a signal stops the run at an MCS and still writes them."""
     from cc3dml.errors import ModelErrors
     from cpm import api
+    from cpm.interrupts import RunInterrupted
+    from cpm.io.outputs import prepare_run_folder
     path = args.model
     name = os.path.splitext(os.path.basename(path.rstrip("/")))[0]
     out = args.out or os.path.join("out", name)
+    if not os.path.exists(path):
+        print(f"error: {path}: no such file (give a CC3DML .xml file or a CompuCell3D .cc3d project)",
+              file=sys.stderr)
+        return 1
+    if os.path.isdir(path):
+        print(f"error: {path}: is a folder (give the .xml file or the .cc3d project file in it)", file=sys.stderr)
+        return 1
     if path.lower().endswith(".cc3d"):
         # a project whose main script does more than call CompuCellSetup.run(): run the script, as
         # CompuCell3D does (it may build the XML itself, so do this before loading an XMLScript)
@@ -39,25 +56,65 @@ def main(args) -> int:
         if proj.python_script and os.path.isfile(proj.python_script) \
                 and not api.script_only_runs(proj.python_script):
             from steppables.project import run_project
+            prepare_run_folder(out, args.overwrite)      # before the script runs: a folder problem is ours
             return run_project(path, args, out)
     try:
         model = api.load_model(path, args.cc3d_version)
     except ModelErrors as e:
         print(e.render(), file=sys.stderr)
         return 1
-    except FileNotFoundError as e:
-        print(f"error: {e}", file=sys.stderr)
+    except (FileNotFoundError, IsADirectoryError, PermissionError) as e:
+        print(f"error: {e.filename or path}: {e.strerror}", file=sys.stderr)
         return 1
+    print_warnings(model)
+    prepare_run_folder(out, args.overwrite)
     t0 = time.perf_counter()
     sim = api.simulation(model, sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
                          output_dir=out)
     progress = None if args.quiet else api.ProgressBar()
-    result = api.run(sim, steps=args.steps, out=out, progress=progress, snapshot_every=args.snapshot_every,
-                     png_every=args.png_every)
-    summary = api.write_outputs(sim, result, out)
+    steps = model.potts.steps if args.steps is None else args.steps
+    try:
+        result = api.run(sim, steps=args.steps, out=out, progress=progress, snapshot_every=args.snapshot_every,
+                         png_every=args.png_every)
+    except RunInterrupted as e:
+        if e.result is None:
+            raise
+        summary = write_run_folder(sim, e.result, out)
+        if summary is None:
+            return 1
+        if not args.quiet:
+            print_summary(summary, out, time.perf_counter() - t0)
+        print(interrupted_line(e, steps, out, bool(progress and progress.shown)), file=sys.stderr)
+        return e.exit_code
+    summary = write_run_folder(sim, result, out)
+    if summary is None:
+        return 1
     if not args.quiet:
         print_summary(summary, out, time.perf_counter() - t0)
     return replay_status(result)
+
+
+def print_warnings(model) -> None:
+    """The model's warnings (the ones cpm validate prints), once, before the progress bar."""
+    for w in getattr(model, "warnings", None) or []:
+        print(f"warning: {w}", file=sys.stderr)
+
+
+def write_run_folder(sim, result, out):
+    """summary.json, cells.csv, field.png; None (after one line) when the folder cannot take them."""
+    from cpm import api
+    try:
+        return api.write_outputs(sim, result, out)
+    except OSError as e:
+        print(f"error: cannot write the run folder {out}: {e.strerror} ({e.filename})", file=sys.stderr)
+        return None
+
+
+def interrupted_line(e, steps, out, newline: bool = False) -> str:
+    mcs = e.result.mcs if e.result is not None else 0
+    lead = "\n" if newline else ""
+    return (f"{lead}cpm run: interrupted by {e.name} after {mcs} of {steps} MCS; "
+            f"summary.json (\"interrupted\": true), cells.csv and field.png in {out}/")
 
 
 def replay_status(result) -> int:

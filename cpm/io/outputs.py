@@ -1,9 +1,12 @@
-"""Run folder outputs: summary.json, cells.csv, a PNG of the cell field."""
+"""Run folder outputs: summary.json, cells.csv, a PNG of the cell field; and the run folder's
+preparation (:func:`prepare_run_folder`: checked and made writable before the first MCS, one
+policy for every command, see docs/cli.md)."""
 from __future__ import annotations
 
 import csv
 import json
 import os
+import shutil
 
 import numpy as np
 
@@ -41,7 +44,11 @@ def summary_dict(sim, result, extra=None) -> dict:
         "cells": len(sim.cells),
         "terms": [tk.name for tk in sim.term_kernels],
         "stopped_by_steppable": bool(result.stopped) if result is not None else False,
+        # a signal (SIGINT/SIGTERM) stopped the run after "mcs" MCS; "signal" names it
+        "interrupted": bool(getattr(result, "interrupted", None)),
     }
+    if getattr(result, "interrupted", None):
+        d["signal"] = result.interrupted
     if result is not None and result.replay is not None:
         r = result.replay
         d["test_run"] = {"rows": r.rows, "checked": r.checked, "ok": r.ok, "mismatch": r.mismatch,
@@ -111,4 +118,96 @@ def render_field(sim, path, z: int = 0, title: str | None = None) -> None:
 
 def ensure_dir(path) -> str:
     os.makedirs(path, exist_ok=True)
+    return path
+
+
+# ----------------------------------------------------------------------------- the run folder
+MARKER = ".cpm-run"              # written first into every run folder cpm prepares
+RESULT_FILES = ("summary.json", "measure.json")   # a folder holding one of these is a cpm run folder
+
+
+class OutputFolderError(Exception):
+    """The output folder cannot be used (not writable, a file, another run's folder).  The
+    message is one line naming the folder and what would be right."""
+
+
+def is_run_folder(path) -> bool:
+    """True for a folder cpm wrote a run into (its marker, or a summary.json/measure.json)."""
+    return any(os.path.isfile(os.path.join(path, n)) for n in (MARKER,) + RESULT_FILES)
+
+
+def _contents(path) -> list[str]:
+    return sorted(n for n in os.listdir(path) if n != MARKER)
+
+
+def prepare_run_folder(path, overwrite: bool = False, command: str = "run", option: str = "--out") -> str:
+    """Make ``path`` ready for a run, before anything is computed; returns it.
+
+    Policy (docs/cli.md): an empty or new folder is used; a folder that already holds files
+    is refused (:class:`OutputFolderError`) unless ``overwrite``, and then only when it is a
+    cpm run folder (:func:`is_run_folder`), whose contents are removed first — so a folder
+    never mixes the files of two runs.  The folder is checked for writability by writing
+    its marker file (``.cpm-run``)."""
+    path = os.fspath(path)
+    shown = path
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise OutputFolderError(f"{option} {shown}: is an existing file, not a folder; give a folder path")
+    try:
+        os.makedirs(path, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        parent = _file_on_the_way(path)
+        raise OutputFolderError(f"{option} {shown}: cannot create the folder: {parent} is a file") from None
+    except PermissionError:
+        raise OutputFolderError(f"{option} {shown}: cannot create the folder: permission denied "
+                                f"(give a folder you can write to)") from None
+    except OSError as e:
+        raise OutputFolderError(f"{option} {shown}: cannot create the folder: {e.strerror}") from None
+    try:
+        present = _contents(path)
+    except PermissionError:
+        raise OutputFolderError(f"{option} {shown}: the folder cannot be read (permission denied)") from None
+    if present:
+        listed = ", ".join(present[:3]) + (", ..." if len(present) > 3 else "")
+        if not overwrite:
+            what = "another run's files" if is_run_folder(path) else "files"
+            raise OutputFolderError(f"{option} {shown}: the folder already holds {what} ({listed}); give "
+                                    f"--overwrite to replace that run, or another {option} folder")
+        if not is_run_folder(path):
+            raise OutputFolderError(f"{option} {shown}: the folder holds files ({listed}) but is not a cpm run "
+                                    f"folder (no {MARKER} or summary.json); --overwrite only replaces run folders, "
+                                    f"so give an empty or new {option} folder")
+        try:
+            for n in present:
+                p = os.path.join(path, n)
+                if os.path.isdir(p) and not os.path.islink(p):
+                    shutil.rmtree(p)
+                else:
+                    os.remove(p)
+        except OSError as e:
+            raise OutputFolderError(f"{option} {shown}: --overwrite could not clear the folder: "
+                                    f"{e.strerror} ({e.filename})") from None
+    try:
+        with open(os.path.join(path, MARKER), "w") as f:
+            json.dump({"command": f"cpm {command}", "cpm_version": cpm.__version__}, f)
+            f.write("\n")
+    except OSError as e:
+        why = "permission denied" if isinstance(e, PermissionError) else e.strerror
+        raise OutputFolderError(f"{option} {shown}: the folder is not writable ({why}); give a folder "
+                                f"you can write to") from None
+    return path
+
+
+def _file_on_the_way(path) -> str:
+    """The first existing non-folder among ``path`` and its parents."""
+    p = os.path.abspath(path)
+    chain = []
+    while True:
+        chain.append(p)
+        q = os.path.dirname(p)
+        if q == p:
+            break
+        p = q
+    for p in reversed(chain):
+        if os.path.exists(p) and not os.path.isdir(p):
+            return p
     return path

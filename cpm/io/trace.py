@@ -79,18 +79,64 @@ class Trace:
         return self.data.shape[0]
 
 
+class TraceError(ValueError):
+    """A potts_data_output.csv that cannot be replayed: missing, unreadable, truncated or not
+    CompuCell3D's format.  The message starts with ``file[:line]:``."""
+
+
 def read_trace(path) -> Trace:
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = [[float(v) for v in r] for r in reader if r]
-    if header[:9] != FIXED:
-        raise ValueError(f"{path}:1: not a CompuCell3D potts_data_output.csv header: {header[:9]}")
+    """Read a recorded trace; :class:`TraceError` (file:line, what is wrong) when it is broken."""
+    path = str(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.reader(f)
+            header = next(reader, None)
+            if not header:
+                raise TraceError(f"{path}:1: empty file, expected CompuCell3D's potts_data_output.csv "
+                                 f"header ({','.join(FIXED[:3])},...)")
+            if [h.strip() for h in header[:9]] != FIXED:
+                got = ",".join(header[:9])
+                raise TraceError(f"{path}:1: not a CompuCell3D potts_data_output.csv header: expected "
+                                 f"{','.join(FIXED)},<energy columns>; got {got[:120]!r}")
+            rows = []
+            for r in reader:
+                if not r:
+                    continue
+                line = reader.line_num
+                if len(r) != len(header):
+                    raise TraceError(f"{path}:{line}: {len(r)} values, the header has {len(header)} columns "
+                                     f"(a truncated or edited file?)")
+                try:
+                    rows.append([float(v) for v in r])
+                except ValueError:
+                    bad = next(v for v in r if not _is_number(v))
+                    raise TraceError(f"{path}:{line}: {bad[:40]!r} is not a number") from None
+    except FileNotFoundError:
+        raise TraceError(f"{path}: no such file (a <TestRun/> scene replays the potts_data_output.csv "
+                         f"beside its project)") from None
+    except IsADirectoryError:
+        raise TraceError(f"{path}: is a folder, expected CompuCell3D's potts_data_output.csv") from None
+    except UnicodeDecodeError:
+        raise TraceError(f"{path}: not a text CSV file (not UTF-8)") from None
+    except csv.Error as e:
+        raise TraceError(f"{path}: not a CSV file ({e})") from None
+    except PermissionError:
+        raise TraceError(f"{path}: cannot be read (permission denied)") from None
+    if not rows:
+        raise TraceError(f"{path}: a header but no recorded attempts (a truncated file?)")
     energy = header[9:]
     has_conn = bool(energy) and energy[-1] == "Connectivity"
     if has_conn:
         energy = energy[:-1]
-    return Trace(str(path), energy, has_conn, np.array(rows, dtype=np.float64).reshape(len(rows), len(header)))
+    return Trace(path, energy, has_conn, np.array(rows, dtype=np.float64).reshape(len(rows), len(header)))
+
+
+def _is_number(v: str) -> bool:
+    try:
+        float(v)
+        return True
+    except ValueError:
+        return False
 
 
 @dataclass
