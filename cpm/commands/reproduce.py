@@ -3,9 +3,11 @@ theirs, under CompuCell3D 4.2.4 semantics (the authors') and 4.8 semantics side 
 
 Rows: the two-cell morphology; the four evolved genomes; the hand-crafted genome in its four
 rotations (right, up, left, down); the right-facing one at 5×5, 10×10 and 15×15 cells.
-T = 50 cycles, K = 10 runs (``--quick``: T = 10, K = 4).  Each row's result is cached in
-DIR/rows/ as soon as its runs are done, so an interrupted reproduction resumes where it
-stopped (``--fresh`` recomputes).  DIR/report.md holds the table (our D and σ with 95 %
+T = 50 cycles, K = 10 runs (``--quick``: T = 10, K = 4).  The runs go through cpm's task
+runner (cpm/tasks.py): each run's result is kept in DIR/runs/ as it arrives and each row's in
+DIR/rows/ as soon as its runs are done, so an interrupted reproduction (Ctrl-C, SIGKILL) resumes
+where it stopped with the same numbers (``--fresh`` recomputes).  :func:`assess` computes the
+verdicts and trend checks from the rows; :func:`render_report` only writes them.  DIR/report.md holds the table (our D and σ with 95 %
 bootstrap confidence intervals over runs, the paper's numbers, a verdict per row), the trend
 checks, the connectivity measurement and the figures (DIR/figures/).
 """
@@ -121,17 +123,28 @@ def summarise_row(ev, cycles: int) -> dict:
     return d
 
 
-def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
-    """Run every (row, version) not cached yet; all their runs share one process pool."""
-    import numpy as np
-    from concurrent.futures import as_completed
+class ReproduceError(ValueError):
+    """A cached file that cannot be used (message: the file, what is wrong, what to do)."""
+
+
+def _read_json(path: str) -> dict:
+    try:
+        with open(path, "rb") as f:
+            d = json.loads(f.read().decode("utf-8"))
+        if not isinstance(d, dict):
+            raise ValueError(f"a JSON {type(d).__name__}, not a row record")
+        return d
+    except (UnicodeDecodeError, ValueError) as e:
+        raise ReproduceError(f"{path}: not a cached row ({e}); delete it (or run with --fresh) and it is "
+                             f"computed again") from None
+
+
+def _row_runs(rows, versions, T, K, seed, zone, out, fresh):
+    """(cached rows {(row key, version): dict}, pending [(row, version, key, genome, seed, tasks)])."""
     from cpm.evolution.genome import named_genomes
-    from cpm.evolution.replicates import _collect, _tasks_for, default_jobs, pool, run_task, warm_up
-    os.makedirs(os.path.join(out, "rows"), exist_ok=True)
+    from cpm.evolution.replicates import _tasks_for
     names = named_genomes()
-    results = {}
-    pending = []
-    seen = set()
+    results, pending, seen = {}, [], set()
     for row in rows:
         g = names[row.genome_name]["genome"]
         s = row_seed(seed, str(g), row.scale)
@@ -139,8 +152,7 @@ def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
             key = _row_key(row, v, T, K, seed, zone)
             path = _cache_path(out, key)
             if not fresh and os.path.exists(path):
-                with open(path) as f:
-                    results[(row.key, v)] = json.load(f)
+                results[(row.key, v)] = _read_json(path)
                 continue
             if key in seen:
                 continue
@@ -148,6 +160,18 @@ def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
             tasks = _tasks_for(g, K, T, s, "cartesian", row.scale, zone, 1, v, "boundary", True, False, 100,
                                tag=key)
             pending.append((row, v, key, g, s, tasks))
+    return results, pending
+
+
+def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
+    """Run every (row, version) not cached yet; all their runs go through one task runner on one
+    process pool.  Each run's result is kept in DIR/runs/ as it arrives (a killed reproduction
+    loses only the runs in flight) and each row in DIR/rows/ when its last run is in."""
+    from cpm.evolution.replicates import (_collect, decode_result, default_jobs, encode_result, executor_for,
+                                          run_task, task_key, warm_up)
+    from cpm.tasks import JsonDir, Task, atomic_write, run_tasks, stderr_progress
+    os.makedirs(os.path.join(out, "rows"), exist_ok=True)
+    results, pending = _row_runs(rows, versions, T, K, seed, zone, out, fresh)
     if pending:
         jobs = default_jobs() if jobs is None else jobs
         todo = [t for p in pending for t in p[5]]
@@ -157,41 +181,38 @@ def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
             f"cached rows go to {os.path.join(out, 'rows')}/")
         for v in versions:
             warm_up(v)
-        t0 = time.perf_counter()
+        store = JsonDir(os.path.join(out, "runs"), encode_result, decode_result)
+        tasks = [Task(task_key(t), run_task, (t,)) for t in todo]
+        if fresh:
+            for t in tasks:
+                if os.path.exists(store.path(t.key)):
+                    os.remove(store.path(t.key))
+        row_of = {tk.key: t.tag for tk, t in zip(tasks, todo)}
         by_key = {p[2]: p for p in pending}
         got = {p[2]: [] for p in pending}
-        if jobs <= 1:
-            it = ((t, run_task(t)) for t in todo)
-        else:
-            ex = pool(jobs)
-            futs = {ex.submit(run_task, t): t for t in todo}
-            it = ((futs[f], f.result()) for f in as_completed(futs))
-        done = 0
-        for t, r in it:
-            done += 1
-            got[t.tag].append(r)
-            row, v, key, g, s, tasks = by_key[t.tag]
-            el = time.perf_counter() - t0
-            sys.stderr.write(f"\r  runs {done}/{len(todo)}  {el:7.1f} s elapsed, ~{el / done * (len(todo) - done):7.0f} s "
-                             f"left   ")
-            sys.stderr.flush()
-            if len(got[key]) == len(tasks):
-                ev = _collect(g, row.genome_name, K, T, s, "cartesian", row.scale, zone, 1, v, got[key],
-                              sum(x.wall_seconds for x in got[key]))
-                d = summarise_row(ev, T)
-                d["row_key"] = key
-                with open(_cache_path(out, key), "w") as f:
-                    json.dump(d, f)
-                sys.stderr.write("\n")
-                log(f"  done: {row.label:34s} CC3D {v:5s}  D = {d['D_um']:6.2f} µm  σ = {d['sigma_deg']:6.2f}°  "
-                    f"({sum(x.wall_seconds for x in got[key]):.0f} s of runs)")
-        sys.stderr.write("\n")
+
+        def row_done(task, r, cached):
+            key = row_of[task.key]
+            got[key].append(r)
+            row, v, key, g, s, row_tasks = by_key[key]
+            if len(got[key]) < len(row_tasks):
+                return
+            ev = _collect(g, row.genome_name, K, T, s, "cartesian", row.scale, zone, 1, v, got[key],
+                          sum(x.wall_seconds for x in got[key]))
+            d = summarise_row(ev, T)
+            d["row_key"] = key
+            atomic_write(_cache_path(out, key), json.dumps(d))
+            sys.stderr.write("\n")
+            log(f"  done: {row.label:34s} CC3D {v:5s}  D = {d['D_um']:6.2f} µm  σ = {d['sigma_deg']:6.2f}°  "
+                f"({sum(x.wall_seconds for x in got[key]):.0f} s of runs)")
+
+        run_tasks(tasks, executor_for(todo, jobs), store=store, on_result=row_done,
+                  progress=stderr_progress("runs"))
     for row in rows:
         for v in versions:
             key = _row_key(row, v, T, K, seed, zone)
             if (row.key, v) not in results and os.path.exists(_cache_path(out, key)):
-                with open(_cache_path(out, key)) as f:
-                    results[(row.key, v)] = json.load(f)
+                results[(row.key, v)] = _read_json(_cache_path(out, key))
     return results
 
 
@@ -203,8 +224,7 @@ def violations(versions, out, jobs, seed, fresh, cycles, runs, log=print):
     for v in versions:
         path = os.path.join(out, "rows", f"violations_v{v}_T{cycles}_K{runs}_seed{seed}.json")
         if not fresh and os.path.exists(path):
-            with open(path) as f:
-                res[v] = json.load(f)
+            res[v] = _read_json(path)
             continue
         log(f"counting connectivity-violating copies, CC3D {v} semantics ({runs} runs of T = {cycles}, exact sampler)")
         t0 = time.perf_counter()
@@ -215,8 +235,8 @@ def violations(versions, out, jobs, seed, fresh, cycles, runs, log=print):
              "total": {k: sum(x[k] for x in per) for k in per[0]},
              "disconnected_max": max((n for r in ev.run_results for _, n in r.disconnected), default=0),
              "D_um": ev.D_um, "seconds": time.perf_counter() - t0}
-        with open(path, "w") as f:
-            json.dump(d, f)
+        from cpm.tasks import atomic_write
+        atomic_write(path, json.dumps(d))
         res[v] = d
     return res
 
@@ -329,12 +349,43 @@ def verdict(row: Row, d: dict, quick_scale: float, other: Optional[dict] = None)
     return {"ok": okD and okS, "D": tD, "sigma": tS, "causes": causes}
 
 
-# ---------------------------------------------------------------------- report
-def _trend_checks(res, versions, T):
-    import numpy as np
-    lines = []
+# ---------------------------------------------------------------------- assessment
+@dataclass
+class Cell:
+    """One (row, version) of the table: the row's numbers and its verdict."""
+    row: Row
+    version: str
+    d: dict
+    verdict: dict
+
+
+@dataclass
+class Assessment:
+    """Everything the report states, computed from the rows (no text layout here)."""
+    rows: tuple
+    versions: tuple
+    T: int
+    K: int
+    quick: bool
+    quick_scale: float                  # the paper's D is compared scaled by T/50 (1 at T = 50)
+    cells: dict                         # (row key, version) -> Cell
+    table_rows: list                    # per row: label, paper (scaled), {version: D, D_ci, sigma, sigma_ci}
+    trends: dict                        # version -> {"directions": ..., "scaling": ...} (see trend_checks)
+    fragments: list                     # (row label, version, max pieces, checks) over all table runs
+
+    @property
+    def details(self) -> list:
+        """(row, version, d, verdict) in table order (rows, then versions)."""
+        return [(c.row, c.version, c.d, c.verdict) for r in self.rows for v in self.versions
+                if (c := self.cells.get((r.key, v))) is not None]
+
+
+def trend_checks(res, versions) -> dict:
+    """Per version: the four rotations' mean directions against 0/90/180/270° (tolerance
+    max(15°, 2σ_circ)), and for the 5×5/10×10/15×15 rows whether σ_circ and D per body length fall."""
+    out = {}
     for v in versions:
-        lines.append(f"**CompuCell3D {v} semantics**")
+        t: dict = {"directions": None, "scaling": None}
         dirs = []
         for key, want in EXPECTED_DIRECTION.items():
             d = res.get((key, v))
@@ -344,34 +395,78 @@ def _trend_checks(res, versions, T):
             off = (md - want + 180) % 360 - 180
             dirs.append((key, md, off, d["sigma_circular_deg"]))
         if dirs:
-            ok = all(abs(off) <= max(15.0, 2 * s) for _, _, off, s in dirs)
-            txt = ", ".join(f"{k.split('-')[1]} {md:.0f}° ({off:+.0f}°)" for k, md, off, _ in dirs)
-            lines.append(f"- rotations travel in four directions 90° apart: {'yes' if ok else 'NO'} — mean directions "
-                         f"{txt} (deviation from 0/90/180/270°; tolerance max(15°, 2σ_circ))")
-        sc = [(k, res.get((k, v))) for k in ("right-5", "right-10", "right-15")]
-        if all(x[1] is not None for x in sc):
-            sig = [x[1]["sigma_circular_deg"] for x in sc]
-            per_body = [x[1]["D_um"] / (BODY * s) for s, x in zip((1, 2, 3), sc)]
-            dec = sig[0] > sig[1] > sig[2]
-            dec2 = sig[0] > sig[2]
-            lines.append(f"- σ falls from 5×5 to 15×15: {'yes' if dec else ('overall yes (not monotone)' if dec2 else 'NO')}"
+            t["directions"] = {"ok": all(abs(off) <= max(15.0, 2 * s) for _, _, off, s in dirs), "items": dirs}
+        sc = [res.get((k, v)) for k in ("right-5", "right-10", "right-15")]
+        if all(x is not None for x in sc):
+            sig = [x["sigma_circular_deg"] for x in sc]
+            per_body = [x["D_um"] / (BODY * s) for s, x in zip((1, 2, 3), sc)]
+            t["scaling"] = {"sigma": sig, "sigma_falls": sig[0] > sig[1] > sig[2], "sigma_falls_overall": sig[0] > sig[2],
+                            "per_body": per_body, "per_body_falls": per_body[0] > per_body[1] > per_body[2]}
+        out[v] = t
+    return out
+
+
+def assess(rows, res, versions, T, K, quick) -> Assessment:
+    """Verdicts per (row, version), the comparison-figure rows, trends and fragmentation."""
+    qs = T / 50.0 if T != 50 else 1.0
+    cells, table_rows = {}, []
+    for row in rows:
+        tr = {"label": row.label, "versions": {}, "paper": dict(PAPER.get(row.key, {}))}
+        if qs != 1.0:
+            for k in ("D_um", "D_um_min"):
+                if k in tr["paper"]:
+                    tr["paper"][k] = tr["paper"][k] * qs
+            if "D_um_range" in tr["paper"]:
+                tr["paper"]["D_um_range"] = tuple(x * qs for x in tr["paper"]["D_um_range"])
+        for v in versions:
+            d = res.get((row.key, v))
+            if d is None:
+                continue
+            other = res.get((row.key, [x for x in versions if x != v][0])) if len(versions) > 1 else None
+            cells[(row.key, v)] = Cell(row, v, d, verdict(row, d, qs, other))
+            ci = d["ci"]
+            tr["versions"][v] = {"D": d["D_um"], "D_ci": ci["D_um"], "sigma": d["sigma_branch_deg"],
+                                 "sigma_ci": ci["sigma_branch_deg"]}
+        table_rows.append(tr)
+    fragments = [(row.label, v, d.get("disconnected_max", 0), d.get("disconnected_checks", 0))
+                 for row in rows for v in versions if (d := res.get((row.key, v))) is not None]
+    return Assessment(rows=tuple(rows), versions=tuple(versions), T=T, K=K, quick=quick, quick_scale=qs, cells=cells,
+                      table_rows=table_rows, trends=trend_checks(res, versions), fragments=fragments)
+
+
+# ---------------------------------------------------------------------- rendering
+def _trend_lines(trends) -> list:
+    lines = []
+    for v, t in trends.items():
+        lines.append(f"**CompuCell3D {v} semantics**")
+        if t["directions"]:
+            dr = t["directions"]
+            txt = ", ".join(f"{k.split('-')[1]} {md:.0f}° ({off:+.0f}°)" for k, md, off, _ in dr["items"])
+            lines.append(f"- rotations travel in four directions 90° apart: {'yes' if dr['ok'] else 'NO'} — mean "
+                         f"directions {txt} (deviation from 0/90/180/270°; tolerance max(15°, 2σ_circ))")
+        if t["scaling"]:
+            sc = t["scaling"]
+            sig, per_body = sc["sigma"], sc["per_body"]
+            falls = 'yes' if sc["sigma_falls"] else ('overall yes (not monotone)' if sc["sigma_falls_overall"] else 'NO')
+            lines.append(f"- σ falls from 5×5 to 15×15: {falls}"
                          f" — σ_circ {sig[0]:.1f}°, {sig[1]:.1f}°, {sig[2]:.1f}° (paper 14.2°, 9.1°, 8.3°)")
-            pb = per_body[0] > per_body[1] > per_body[2]
-            lines.append(f"- distance per body length falls: {'yes' if pb else 'NO'} — "
-                         f"{100 * per_body[0]:.0f} %, {100 * per_body[1]:.0f} %, {100 * per_body[2]:.0f} % of 50, 100, "
-                         f"150 µm (paper at T = 50: 88 %, 66 %, 37 %)")
+            lines.append(f"- distance per body length falls: {'yes' if sc['per_body_falls'] else 'NO'} — "
+                         f"{100 * per_body[0]:.0f} %, {100 * per_body[1]:.0f} %, {100 * per_body[2]:.0f} % of 50, "
+                         f"100, 150 µm (paper at T = 50: 88 %, 66 %, 37 %)")
         lines.append("")
     return lines
 
 
-def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, seconds):
+def render_report(out, a: Assessment, res, seed, zone, viol, seconds) -> str:
+    """DIR/report.md and DIR/figures/ from an :class:`Assessment` (and the rows' vectors for the
+    figures); returns the report's path."""
     import numpy as np
     from cpm.evolution import figures
     from cpm.evolution.genome import named_genomes
     names = named_genomes()
+    rows, versions, T, K, quick, qs = a.rows, a.versions, a.T, a.K, a.quick, a.quick_scale
     figdir = os.path.join(out, "figures")
     os.makedirs(figdir, exist_ok=True)
-    qs = T / 50.0 if T != 50 else 1.0
     L = []
     L.append("# Reproduction: Uppington et al. (2023), protocell locomotion")
     L.append("")
@@ -397,44 +492,30 @@ def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, second
         sep += "---|---|---|"
     L.append(hdr)
     L.append(sep)
-    details = []
-    table_rows = []
     for row in rows:
         pD, pS = _paper_text(PAPER.get(row.key, {}), qs)
         line = f"| {row.label} | {pD} | {pS} |"
-        tr = {"label": row.label, "versions": {}, "paper": dict(PAPER.get(row.key, {}))}
-        if qs != 1.0:
-            for k in ("D_um", "D_um_min"):
-                if k in tr["paper"]:
-                    tr["paper"][k] = tr["paper"][k] * qs
-            if "D_um_range" in tr["paper"]:
-                tr["paper"]["D_um_range"] = tuple(x * qs for x in tr["paper"]["D_um_range"])
         for v in versions:
-            d = res.get((row.key, v))
-            if d is None:
+            c = a.cells.get((row.key, v))
+            if c is None:
                 line += " (not run) | | |"
                 continue
-            other = res.get((row.key, [x for x in versions if x != v][0])) if len(versions) > 1 else None
-            vd = verdict(row, d, qs, other)
-            ci = d["ci"]
+            d, ci = c.d, c.d["ci"]
             s_txt = f"{d['sigma_deg']:.1f} / {_fmt_ci(d['sigma_branch_deg'], ci['sigma_branch_deg'])} / " \
                     f"{d['sigma_circular_deg']:.1f}"
-            line += f" {_fmt_ci(d['D_um'], ci['D_um'])} | {s_txt} | {'consistent' if vd['ok'] else '**not consistent**'} |"
-            details.append((row, v, d, vd))
-            tr["versions"][v] = {"D": d["D_um"], "D_ci": ci["D_um"], "sigma": d["sigma_branch_deg"],
-                                 "sigma_ci": ci["sigma_branch_deg"]}
+            line += (f" {_fmt_ci(d['D_um'], ci['D_um'])} | {s_txt} | "
+                     f"{'consistent' if c.verdict['ok'] else '**not consistent**'} |")
         L.append(line)
-        table_rows.append(tr)
     L.append("")
     L.append("## Verdicts")
     L.append("")
-    for row, v, d, vd in details:
+    for row, v, d, vd in a.details:
         L.append(f"- **{row.label}**, {v}: {vd['D']}; {vd['sigma']}." + (
             (" Note: " if vd["ok"] else " Likely cause: ") + "; ".join(vd["causes"]) + "." if vd["causes"] else ""))
     L.append("")
     L.append("## Trends")
     L.append("")
-    L += _trend_checks(res, versions, T)
+    L += _trend_lines(a.trends)
     # connectivity
     L.append("## Connectivity under 4.2.4 and 4.8 semantics")
     L.append("")
@@ -452,22 +533,16 @@ def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, second
         L.append("")
         L.append("(hand-crafted right-facing morphology in a 100-px zone with the exact sampler, whose per-attempt "
                  "record gives each term's ΔE; the boundary sampler runs the same chain.)")
-    frag = []
-    for row in rows:
-        for v in versions:
-            d = res.get((row.key, v))
-            if d is not None:
-                frag.append((row.label, v, d.get("disconnected_max", 0), d.get("disconnected_checks", 0)))
-    if frag:
-        bad = [f for f in frag if f[2]]
+    if a.fragments:
+        bad = [f for f in a.fragments if f[2]]
         L.append("")
         L.append(f"Cells found in more than one piece at the 100-MCS checks of all table runs: "
-                 + ("none." if not bad else "; ".join(f"{a} ({b}): up to {c}" for a, b, c, _ in bad) + "."))
+                 + ("none." if not bad else "; ".join(f"{lab} ({ver}): up to {n}" for lab, ver, n, _ in bad) + "."))
     L.append("")
     # figures
     L.append("## Figures")
     L.append("")
-    fp = figures.comparison_figure(os.path.join(figdir, "comparison.png"), table_rows,
+    fp = figures.comparison_figure(os.path.join(figdir, "comparison.png"), a.table_rows,
                                    title=f"Ours (95 % CI) vs the paper: T = {T}, K = {K}")
     L.append(f"![comparison](figures/{os.path.basename(fp)})")
     L.append("")
@@ -528,12 +603,28 @@ def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, second
             t = d["timing"]
             L.append(f"| {row.label} | {v} | {t['runs_total'] / max(d['runs'], 1):.1f} | "
                      f"{100 * t['sweeps'] / t['loop']:.1f} % | {100 * t['steppable_share_of_loop']:.2f} % |")
-    with open(os.path.join(out, "report.md"), "w") as f:
+    path = os.path.join(out, "report.md")
+    with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
-    return os.path.join(out, "report.md"), table_rows, details
+    return path
+
+
+def write_report(out, rows, res, versions, T, K, seed, zone, viol, quick, seconds):
+    """:func:`assess` then :func:`render_report`; (report path, comparison rows, details)."""
+    a = assess(rows, res, versions, T, K, quick)
+    return render_report(out, a, res, seed, zone, viol, seconds), a.table_rows, a.details
 
 
 def main(args) -> int:
+    from cpm.tasks import StoreError
+    try:
+        return _main(args)
+    except (ReproduceError, StoreError) as e:
+        print(f"cpm reproduce: {e}", file=sys.stderr)
+        return 1
+
+
+def _main(args) -> int:
     T = args.cycles or (10 if args.quick else 50)
     K = args.runs or (4 if args.quick else 10)
     out = args.out
@@ -558,8 +649,7 @@ def main(args) -> int:
             for v in versions:
                 p = _cache_path(out, _row_key(row, v, T, K, args.seed, zone))
                 if os.path.exists(p):
-                    with open(p) as f:
-                        res[(row.key, v)] = json.load(f)
+                    res[(row.key, v)] = _read_json(p)
     else:
         res = compute(rows, versions, T, K, args.seed, zone, args.jobs, out, args.fresh, log)
     viol = {}
@@ -569,29 +659,31 @@ def main(args) -> int:
             for v in versions:
                 p = os.path.join(out, "rows", f"violations_v{v}_T{vT}_K{vK}_seed{args.seed}.json")
                 if os.path.exists(p):
-                    with open(p) as f:
-                        viol[v] = json.load(f)
+                    viol[v] = _read_json(p)
         else:
             viol = violations(versions, out, args.jobs, args.seed, args.fresh, vT, vK, log)
-    path, table_rows, details = write_report(out, rows, res, versions, T, K, args.seed, zone, viol, args.quick,
-                                             time.perf_counter() - t0)
-    # the table on stdout
-    print(f"T = {T}, K = {K}  (paper: T = 50, K = 10)")
-    print(f"{'row':36s} {'paper D':>10s} {'paper σ':>10s} " + " ".join(
-        f"{'D ' + v:>20s} {'σ_s ' + v:>20s} {'':13s}" for v in versions))
-    for row in rows:
-        pD, pS = _paper_text(PAPER.get(row.key, {}))
-        line = f"{row.label:36s} {pD:>10s} {pS:>10s} "
-        for v in versions:
-            d = res.get((row.key, v))
-            if d is None:
-                line += f"{'—':>20s} {'—':>20s} {'':13s} "
-                continue
-            other = res.get((row.key, [x for x in versions if x != v][0])) if len(versions) > 1 else None
-            vd = verdict(row, d, T / 50.0 if T != 50 else 1.0, other)
-            line += (f"{_fmt_ci(d['D_um'], d['ci']['D_um']):>20s} "
-                     f"{_fmt_ci(d['sigma_branch_deg'], d['ci']['sigma_branch_deg']):>20s} "
-                     f"{'consistent' if vd['ok'] else 'NOT consist.':13s} ")
-        print(line)
+    a = assess(rows, res, versions, T, K, args.quick)
+    path = render_report(out, a, res, args.seed, zone, viol, time.perf_counter() - t0)
+    print_table(a)
     print(f"report: {path}")
     return 0
+
+
+def print_table(a: Assessment) -> None:
+    """The table on stdout (the paper's D unscaled; verdicts as in the report)."""
+    print(f"T = {a.T}, K = {a.K}  (paper: T = 50, K = 10)")
+    print(f"{'row':36s} {'paper D':>10s} {'paper σ':>10s} " + " ".join(
+        f"{'D ' + v:>20s} {'σ_s ' + v:>20s} {'':13s}" for v in a.versions))
+    for row in a.rows:
+        pD, pS = _paper_text(PAPER.get(row.key, {}))
+        line = f"{row.label:36s} {pD:>10s} {pS:>10s} "
+        for v in a.versions:
+            c = a.cells.get((row.key, v))
+            if c is None:
+                line += f"{'—':>20s} {'—':>20s} {'':13s} "
+                continue
+            d = c.d
+            line += (f"{_fmt_ci(d['D_um'], d['ci']['D_um']):>20s} "
+                     f"{_fmt_ci(d['sigma_branch_deg'], d['ci']['sigma_branch_deg']):>20s} "
+                     f"{'consistent' if c.verdict['ok'] else 'NOT consist.':13s} ")
+        print(line)
