@@ -135,10 +135,13 @@ class ParseContext:
         """Warn about child elements CompuCell3D would silently ignore (with a close match)."""
         known = list(known)
         ignored = set(ignored)
+        hints: dict[str, Optional[str]] = {}     # one close-match search per distinct tag
         for c in element_children(el):
             if c.tag in known or c.tag in ignored:
                 continue
-            hint = did_you_mean(c.tag, known)
+            if c.tag not in hints:
+                hints[c.tag] = did_you_mean(c.tag, known)
+            hint = hints[c.tag]
             label = where or el.tag
             self.warn(c, f"unknown element <{c.tag}> in {label} is ignored", hint)
 

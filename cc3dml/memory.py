@@ -22,7 +22,7 @@ transient (the largest one counts, on top of the persistent part)
   about 40 B per pixel of the largest box (measured with tracemalloc);
 - writing cells.csv without a surface tracker: the surfaces are counted from neighbour
   pairs, about 66 + 32 k B per site (k = 2 x lattice axes first-order neighbours; measured);
-- field.png (and each snapshot): about 115 B per image pixel + 40 MiB (matplotlib), the
+- field.png (and each snapshot): about 112 B per image pixel + 24 MiB (matplotlib), the
   image being the z = 0 plane scaled up to 800 pixels (``cpm/io/outputs.py``).
 
 Small per-type and per-term tables and Python objects are not counted: the estimate is
@@ -42,8 +42,8 @@ GiB = 1024 ** 3
 CELL_ROW_BYTES = 15 * 8 + 11 * 8 + 7 * 4       # ci int64[15], cf float64[11], cp float32[7]
 INIT_BYTES_PER_BOX_PIXEL = 40
 CSV_SURFACE_BYTES = (66, 32)                   # per site: a + b * neighbours
-PNG_BYTES_PER_PIXEL = 115
-PNG_FIXED_BYTES = 40 * MiB
+PNG_BYTES_PER_PIXEL = 112
+PNG_FIXED_BYTES = 24 * MiB
 ENV_OVERRIDE = "CPM_AVAILABLE_MEMORY"          # bytes (suffix K, M, G, T allowed): the memory to assume
 
 
@@ -71,8 +71,8 @@ def neighbour_count(order: int, ndim: int) -> int:
 def cell_capacity(max_id: int) -> int:
     """The cell table's rows once ids up to ``max_id`` exist (``CellTable._ensure``)."""
     cap = 64
-    while cap <= max_id:
-        cap = max(cap * 2, max_id + 1)
+    while cap <= max_id:               # ids created in order: the table doubles at each full capacity
+        cap *= 2
     return cap
 
 

@@ -179,9 +179,12 @@ def _build(root: Any, diag: Diagnostics, source_file: Optional[str], base_dir: O
 
     children = element_children(root)
     skip_schema = any(c.tag == "SkipSchemaValidation" for c in children)
+    hints: dict = {}                       # one close-match search per distinct tag
     for c in children:
         if c.tag not in ROOT_CHILDREN:
-            hint = did_you_mean(c.tag, ROOT_CHILDREN[:5])
+            if c.tag not in hints:
+                hints[c.tag] = did_you_mean(c.tag, ROOT_CHILDREN[:5])
+            hint = hints[c.tag]
             if skip_schema:
                 ctx.warn(c, f"unknown element <{c.tag}> under <CompuCell3D> is ignored", hint)
             else:
