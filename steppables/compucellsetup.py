@@ -297,6 +297,9 @@ def run():
         if opts.warnings or not opts.quiet:
             print(f"warning: {w}", file=sys.stderr)
     out = opts.out
+    if out:                                # before anything is computed (cpm.io.outputs)
+        from cpm.io.outputs import check_writable_folder
+        check_writable_folder(out)
     sim = api.simulation(model, sampler=opts.sampler, seed=opts.seed, cc3d_version=opts.cc3d_version,
                          output_dir=out or pg.output_dir)
     session = Session(sim)

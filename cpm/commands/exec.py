@@ -14,13 +14,14 @@ import sys
 
 
 def add_arguments(p):
+    from cpm.commands import options as o
     p.add_argument("script", help="Python script to run (e.g. a CC3DCaller batch driver)")
     p.add_argument("args", nargs=argparse.REMAINDER, help="arguments passed to the script (sys.argv[1:])")
     p.add_argument("--sampler", choices=["exact", "boundary"], default="boundary",
                    help="sampler for the simulations the script runs (default: boundary)")
-    p.add_argument("--cc3d-version", help="CompuCell3D semantics for those runs (default: each project's version)")
-    p.add_argument("--seed", type=int, help="random seed for every run (default: the model's RandomSeed, else random)")
-    p.add_argument("--steps", type=int, help="MCS per run (default: each model's Steps)")
+    p.add_argument("--cc3d-version", type=o.cc3d_version, help="CompuCell3D semantics for those runs (default: each project's version)")
+    p.add_argument("--seed", type=o.seed, help="random seed for every run (default: the model's RandomSeed, else random)")
+    p.add_argument("--steps", type=o.nonnegative_int, help="MCS per run (default: each model's Steps)")
 
 
 def main(args) -> int:
@@ -48,7 +49,10 @@ def main(args) -> int:
         print(e.code, file=sys.stderr)
         return 1
     except Exception as e:
-        from steppables.project import user_traceback
+        from steppables.project import input_errors, user_traceback
+        if isinstance(e, input_errors()):      # a bad model or input file of a run the script started
+            print(getattr(e, "render", lambda: f"error: {e}")(), file=sys.stderr)
+            return 1
         print(f"error: {args.script} raised {type(e).__name__}", file=sys.stderr)
         print(user_traceback(e), file=sys.stderr, end="")
         return 1

@@ -197,6 +197,27 @@ def prepare_run_folder(path, overwrite: bool = False, command: str = "run", opti
     return path
 
 
+def check_writable_folder(path, option: str = "output folder") -> str:
+    """Create ``path`` if needed and check that files can be written there (no policy on what it
+    already holds: CC3DCaller and scripts choose their folders); :class:`OutputFolderError`."""
+    path = os.fspath(path)
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise OutputFolderError(f"{option} {path}: is an existing file, not a folder")
+    try:
+        os.makedirs(path, exist_ok=True)
+        probe = os.path.join(path, f".cpm-write-test-{os.getpid()}")
+        with open(probe, "w"):
+            pass
+        os.remove(probe)
+    except (FileExistsError, NotADirectoryError):
+        raise OutputFolderError(f"{option} {path}: cannot create the folder: {_file_on_the_way(path)} "
+                                f"is a file") from None
+    except OSError as e:
+        why = "permission denied" if isinstance(e, PermissionError) else e.strerror
+        raise OutputFolderError(f"{option} {path}: the folder is not writable ({why})") from None
+    return path
+
+
 def _file_on_the_way(path) -> str:
     """The first existing non-folder among ``path`` and its parents."""
     p = os.path.abspath(path)
