@@ -39,7 +39,8 @@ def _read_python(path: str):
     try:
         return ast.parse(data, filename=path), None
     except SyntaxError as e:
-        return None, f"{path}:{e.lineno or '?'}: the Python script has a syntax error: {e.msg}"
+        where = f"{path}:{e.lineno}" if e.lineno else path
+        return None, f"{where}: the Python script has a syntax error: {e.msg}"
     except ValueError as e:                  # e.g. NUL bytes
         return None, f"{path}: the Python script is not readable Python source ({e})"
 
@@ -86,6 +87,13 @@ def main(args) -> int:
     from cc3dml.errors import ModelErrors
     from cpm import api
     path = args.model
+    if not os.path.exists(path):             # the same words as `cpm run`
+        print(f"error: {path}: no such file (give a CC3DML .xml file or a CompuCell3D .cc3d project)",
+              file=sys.stderr)
+        return 1
+    if os.path.isdir(path):
+        print(f"error: {path}: is a folder (give the .xml file or the .cc3d project file in it)", file=sys.stderr)
+        return 1
     try:
         if not path.lower().endswith(".cc3d"):
             _print_model(path, api.load_model(path, args.cc3d_version))
@@ -95,7 +103,8 @@ def main(args) -> int:
         for w in proj.warnings:
             print(f"warning: {w}", file=sys.stderr)
         script = proj.python_script
-        if not (script and os.path.isfile(script)) or api.script_only_runs(script):
+        has_script = bool(script and os.path.isfile(script))
+        if not has_script or (proj.xml_script is not None and api.script_only_runs(script)):
             model = api.load_model(path, args.cc3d_version)      # the XMLScript defines the model
             model.warnings = [w for w in model.warnings if w not in proj.warnings]
             _print_model(path, model)
@@ -115,6 +124,8 @@ def main(args) -> int:
             return 0
         return _static_project(path, proj, args.cc3d_version)
     except ModelErrors as e:
+        for w in e.warnings:                 # e.g. a file reference outside the project folder
+            print(f"warning: {w}", file=sys.stderr)
         print(e.render(), file=sys.stderr)
         return 1
 
