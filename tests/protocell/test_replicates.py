@@ -98,3 +98,25 @@ def test_one_or_four_zones_per_lattice_give_the_same_statistics():
     tests = M.compare_samples(one.vectors, four.vectors, n_perm=4000, seed=1)
     for name, t in tests.items():
         assert t["p_value"] > 1e-3, (name, t)
+
+
+def test_run_results_round_trip_exactly_through_the_task_store(tmp_path):
+    """What cpm reproduce keeps in DIR/runs/: a RunResult as JSON and back, bit for bit; a second
+    run_tasks with the same tasks reads every result from the store instead of running."""
+    from cpm.evolution.replicates import decode_result, encode_result, run_tasks, task_key
+    from cpm.tasks import JsonDir
+    t = RunTask(genome=TWO, cycles=1, seed=5, zone=64, tag="row-a")
+    r = run_task(t)
+    back = decode_result(pickle.loads(pickle.dumps(encode_result(r))))
+    for name in ("vectors", "initial", "final", "tracks"):
+        assert getattr(back, name).dtype == np.float64 and np.array_equal(getattr(back, name), getattr(r, name))
+    assert back.disconnected == r.disconnected and back.n_cells == r.n_cells and back.tag == "row-a"
+    assert task_key(t) == task_key(RunTask(genome=TWO, cycles=1, seed=5, zone=64, tag="other"))   # tag not in key
+    assert task_key(t) != task_key(RunTask(genome=TWO, cycles=1, seed=6, zone=64))
+    store = JsonDir(str(tmp_path / "runs"), encode_result, decode_result)
+    tasks = [t, RunTask(genome=TWO, cycles=1, seed=6, zone=64)]
+    first = run_tasks(tasks, jobs=1, store=store)
+    assert np.array_equal(first[0].vectors, r.vectors)
+    calls = []
+    again = run_tasks(tasks, jobs=1, store=store, progress=lambda d, n: calls.append(d))
+    assert calls == [] and all(np.array_equal(a.vectors, b.vectors) for a, b in zip(first, again))
