@@ -8,8 +8,8 @@ Layout of a run folder's ``frames/``:
 - ``frame_<mcs:07d>.npz``: one per frame, ``mcs`` = MCS completed when it was taken.  Each is
   written to ``<name>.tmp`` and renamed (``os.replace``, atomic on POSIX), so an interrupted run
   (Ctrl-C, a crash) leaves only complete frames; readers list ``frame_*.npz``, never the index.
-- ``index.json``: the frames written so far (mcs, file), rewritten the same way after each frame;
-  informative (a kill between the rename and this write leaves it one frame behind).
+- ``index.jsonl``: one line per frame written (mcs, file, cells), appended after its rename;
+  informative (a kill between the rename and the append leaves it one frame behind).
 
 A frame's ``.npz`` (deflate level 1: fast, and a cell field compresses ~10-50x) holds
 
@@ -37,6 +37,7 @@ import zipfile
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 FORMAT = 1
 FRAME_GLOB = "frame_*.npz"
@@ -73,57 +74,91 @@ def id_dtype(max_id: int):
     return np.uint64
 
 
-def lattice_surfaces(sim) -> np.ndarray:
-    """Per-cell surface counted from the lattice (CompuCell3D's pair count over the Surface
-    plugin's neighbour shell), by shifted comparisons of the whole grid: one numpy pass per
-    offset, no per-site index arrays."""
-    g = np.asarray(sim.lattice.grid)
-    per = sim.lattice.periodic_arr
-    counts = np.zeros(sim.cells.capacity, dtype=np.int64)
-    for off in sim.surface_offsets:
-        a, b = g, g
-        for ax in range(3):
-            d = int(off[ax])
-            if d == 0:
-                continue
-            if per[ax]:
-                b = np.roll(b, -d, axis=ax)
-            else:                              # pair (p, p + d) for p with p + d inside
-                n = g.shape[ax]
-                if abs(d) >= n:
-                    a = a[(slice(None),) * ax + (slice(0, 0),)]
-                    b = b[(slice(None),) * ax + (slice(0, 0),)]
+@njit(cache=True)
+def _site_sums(field, nx, ny, nz, offsets, per_x, per_y, per_z, n_cells):
+    """One pass over the lattice: per cell id the pixel count, raw coordinate sums and the
+    surface (pairs (own site, valid neighbour of another cell) over ``offsets``, as
+    cc3d-semantics §4.2 counts them; cpm.energy.base.surfaces_from_lattice is the reference)."""
+    cnt = np.zeros(n_cells, np.int64)
+    sx = np.zeros(n_cells, np.float64)
+    sy = np.zeros(n_cells, np.float64)
+    sz = np.zeros(n_cells, np.float64)
+    surf = np.zeros(n_cells, np.int64)
+    n_off = offsets.shape[0]
+    r = 0                                   # sites at least r from every face need no wrap test
+    flat = np.empty(n_off, np.int64)
+    for k in range(n_off):
+        r = max(r, abs(offsets[k, 0]), abs(offsets[k, 1]), abs(offsets[k, 2]))
+        flat[k] = offsets[k, 0] + nx * (offsets[k, 1] + ny * offsets[k, 2])
+    p = 0
+    for z in range(nz):
+        zin = r <= z < nz - r or (nz == 1 and offsets[:, 2].max() == 0 and offsets[:, 2].min() == 0)
+        for y in range(ny):
+            yin = zin and r <= y < ny - r
+            for x in range(nx):
+                c = field[p]
+                cnt[c] += 1
+                sx[c] += x
+                sy[c] += y
+                sz[c] += z
+                if yin and r <= x < nx - r:
+                    for k in range(n_off):
+                        if field[p + flat[k]] != c:
+                            surf[c] += 1
+                    p += 1
                     continue
-                sa = slice(0, n - d) if d > 0 else slice(-d, n)
-                sb = slice(d, n) if d > 0 else slice(0, n + d)
-                a = a[(slice(None),) * ax + (sa,)]
-                b = b[(slice(None),) * ax + (sb,)]
-        unlike = a != b
-        counts += np.bincount(a[unlike], minlength=counts.size)[:counts.size]
-    return counts
+                p += 1
+                for k in range(n_off):
+                    qx = x + offsets[k, 0]
+                    qy = y + offsets[k, 1]
+                    qz = z + offsets[k, 2]
+                    if qx < 0 or qx >= nx:
+                        if not per_x:
+                            continue
+                        qx %= nx
+                    if qy < 0 or qy >= ny:
+                        if not per_y:
+                            continue
+                        qy %= ny
+                    if qz < 0 or qz >= nz:
+                        if not per_z:
+                            continue
+                        qz %= nz
+                    if field[qx + nx * (qy + ny * qz)] != c:
+                        surf[c] += 1
+    return cnt, sx, sy, sz, surf
+
+
+def site_sums(sim):
+    lat = sim.lattice
+    nx, ny, nz = (int(d) for d in lat.dims)
+    per = [bool(v) for v in lat.periodic_arr]
+    return _site_sums(lat.field, nx, ny, nz, np.ascontiguousarray(sim.surface_offsets, dtype=np.int64),
+                      per[0], per[1], per[2], int(sim.cells.capacity))
+
+
+def lattice_surfaces(sim) -> np.ndarray:
+    """Per-cell surface counted from the lattice (no SurfaceTracker compiled in)."""
+    return site_sums(sim)[4]
 
 
 def cell_table(sim):
-    """(ids, types, volumes, surfaces, com (n, 3)) of the live cells, vectorised."""
+    """(ids, types, volumes, surfaces, com (n, 3)) of the live cells.  Surface and centre of mass
+    from the trackers when they run (CompuCell3D's values), else from one pass over the lattice
+    (surface: the same pair count; centre of mass: the mean pixel coordinate)."""
     from cpm.cells import SURFACE, TYPE, VOLUME, XCM, YCM, ZCM
     ci, cf = sim.cells.ci, sim.cells.cf
     ids = sim.cells.alive_ids()
     vol = ci[ids, VOLUME].astype(np.int64)
-    surf = (ci[ids, SURFACE] if "surface" in sim.trackers else lattice_surfaces(sim)[ids]).astype(np.int64)
     V = np.maximum(vol, 1).astype(np.float64)
-    if "com" in sim.trackers:
+    have_surf, have_com = "surface" in sim.trackers, "com" in sim.trackers
+    sums = None if (have_surf and have_com) else site_sums(sim)
+    surf = ci[ids, SURFACE].astype(np.int64) if have_surf else sums[4][ids]
+    if have_com:
         com = np.stack([cf[ids, XCM] / V, cf[ids, YCM] / V, cf[ids, ZCM] / V], axis=1)
     else:
-        lat = sim.lattice
-        f = lat.field
-        n = sim.cells.capacity
-        nx, ny, _ = lat.dims
-        idx = np.arange(f.size, dtype=np.int64)
-        cnt = np.maximum(np.bincount(f, minlength=n)[ids], 1).astype(np.float64)
-        com = np.stack([np.bincount(f, weights=(idx % nx).astype(np.float64), minlength=n)[ids] / cnt,
-                        np.bincount(f, weights=((idx // nx) % ny).astype(np.float64), minlength=n)[ids] / cnt,
-                        np.bincount(f, weights=(idx // (nx * ny)).astype(np.float64), minlength=n)[ids] / cnt],
-                       axis=1)
+        cnt = np.maximum(sums[0][ids], 1).astype(np.float64)
+        com = np.stack([sums[1][ids] / cnt, sums[2][ids] / cnt, sums[3][ids] / cnt], axis=1)
     com[vol <= 0] = 0.0
     return ids.astype(np.int64), ci[ids, TYPE].astype(np.int16), vol, surf, com
 
@@ -197,7 +232,6 @@ class FrameWriter:
         os.makedirs(self.dir, exist_ok=True)
         for old in glob.glob(os.path.join(self.dir, FRAME_GLOB)):   # a new run replaces old frames
             os.remove(old)
-        self.index: list[dict] = []
         lat = sim.lattice
         meta = {"format": FORMAT, "dims": [int(d) for d in lat.dims],
                 "periodic": [bool(p) for p in lat.periodic_arr],
@@ -205,11 +239,11 @@ class FrameWriter:
                 "fields": list(sim.fields.names) if sim.fields is not None else [],
                 "label": run_label(sim)}
         _atomic_bytes(os.path.join(self.dir, "meta.json"), json.dumps(meta, indent=1).encode())
-        self._write_index()
+        self._index = open(os.path.join(self.dir, "index.jsonl"), "w")
 
-    def _write_index(self):
-        _atomic_bytes(os.path.join(self.dir, "index.json"),
-                      json.dumps({"format": FORMAT, "frames": self.index}).encode())
+    def close(self):
+        if not self._index.closed:
+            self._index.close()
 
     def __call__(self, mcs: int) -> str:
         sim = self.sim
@@ -230,8 +264,9 @@ class FrameWriter:
         arrays["columns.json"] = np.frombuffer(json.dumps(spec).encode(), dtype=np.uint8)
         name = f"frame_{mcs:07d}.npz"
         _atomic_bytes(os.path.join(self.dir, name), _npz_bytes(arrays))
-        self.index = [e for e in self.index if e["mcs"] != mcs] + [{"mcs": mcs, "file": name}]
-        self._write_index()
+        if not self._index.closed:                  # one line per frame, after the frame is in place
+            self._index.write(json.dumps({"mcs": mcs, "file": name, "cells": int(ids.size)}) + "\n")
+            self._index.flush()
         return name
 
 
@@ -261,9 +296,11 @@ class Snapshots:
             outputs.render_field(self.sim, os.path.join(d, f"field_{mcs:07d}.png"), title=f"MCS {mcs}")
 
     def finish(self, mcs: int) -> None:
-        if self.frames is not None and self.last != mcs:
-            self.frames(mcs)
-            self.last = mcs
+        if self.frames is not None:
+            if self.last != mcs:
+                self.frames(mcs)
+                self.last = mcs
+            self.frames.close()
 
 
 # ----------------------------------------------------------------------------- reading

@@ -15,7 +15,7 @@ from tests.viewer.conftest import cpm, model_xml
 def test_frames_at_every_n_and_the_last_one_match_the_simulation(run2d):
     rf = RunFrames(str(run2d.out))
     assert rf.mcs == [3, 6, 9, 10]                      # every 3 MCS, then the end of the 10-MCS run
-    assert [e["mcs"] for e in json.loads((run2d.out / "frames" / "index.json").read_text())["frames"]] == rf.mcs
+    assert [e["mcs"] for e in map(json.loads, (run2d.out / "frames" / "index.jsonl").read_text().splitlines())] == rf.mcs
     last = rf.load(-1)
     assert last.mcs == 10 and last.cell_id.shape == (32, 24, 1)
     np.testing.assert_array_equal(last.cell_id, run2d.final_ids)
