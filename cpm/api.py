@@ -60,11 +60,15 @@ def script_only_runs(script_path: str) -> bool:
 class ProgressBar:
     """A one-line progress bar with MCS/s on stderr, for runs longer than ~2 s."""
 
-    def __init__(self, stream=sys.stderr, min_seconds: float = 2.0):
-        self.stream = stream
+    def __init__(self, stream=None, min_seconds: float = 2.0):
+        self._stream = stream          # None: sys.stderr as it is when drawing (not at import)
         self.min_seconds = min_seconds
         self.last = 0.0
         self.shown = False
+
+    @property
+    def stream(self):
+        return self._stream if self._stream is not None else sys.stderr
 
     def __call__(self, mcs, total, elapsed):
         if elapsed < self.min_seconds and mcs < total:
