@@ -41,7 +41,7 @@ CACHE = ROOT / "out" / "bench" / "accuracy_cache"
 CYCLE_MCS = 400
 
 # Pool sizes, per mode.  Seeds are master seeds; run l of a pool uses derive_seed(seed, l)
-# (the same seeds cpm.evolution.evaluate(runs=N, seed=seed) gives its runs).
+# (the same seeds cpm.protocell.evaluate(runs=N, seed=seed) gives its runs).
 CONFIG = {
     "full": dict(
         est_genomes=[("hand-crafted-right", 1001), ("evolved-1", 1002)], est_N=32, est_T=50,
@@ -83,10 +83,10 @@ def pool(genome: str, n: int, cycles: int, seed: int, sampler: str = "boundary",
          resolution: int = 1, lc_float32=None) -> dict:
     """N runs of ``cycles`` cycles; cached per run.  Returns tracks (N, cycles+1, 2) in µm,
     cpu (N,) CPU seconds per run and sweeps (N,) wall seconds inside the kernel.
-    ``resolution``: pixels per µm (2: 20 px cells, cpm.evolution.resolution; zone 800 px).
+    ``resolution``: pixels per µm (2: 20 px cells, cpm.protocell.resolution; zone 800 px).
     ``lc_float32``: None as the version, else force LengthConstraint's float32 / double path."""
-    from cpm.evolution.genome import resolve_genome
-    from cpm.evolution.replicates import RunTask, run_task, warm_up
+    from cpm.protocell.genome import resolve_genome
+    from cpm.protocell.replicates import RunTask, run_task, warm_up
     from cpm.rng import derive_seed
     g, _ = resolve_genome(genome)
     key = f"{g}_{sampler}_{version or '4.2.4'}_T{cycles}_s{seed}" + (f"_r{resolution}" if resolution != 1 else "") \
@@ -130,7 +130,7 @@ def window(tracks: np.ndarray, t: int) -> np.ndarray:
 # ---------------------------------------------------------------------------------- statistics
 def stats(v: np.ndarray, t: int) -> dict:
     """The estimates of one set of displacement vectors over t cycles."""
-    from cpm.evolution import metrics as M
+    from cpm.protocell import metrics as M
     return {"D_per_cycle": M.mean_distance(v) / t, "F": M.fitness(v, t),
             "sigma_circ": M.sigma_circular(v), "sigma_plain": M.sigma_plain(v)}
 
@@ -139,7 +139,7 @@ METRICS = ["D_per_cycle", "F", "sigma_circ", "sigma_plain"]
 
 
 def fast_stats(v: np.ndarray, t: int) -> dict:
-    """stats() vectorised over draws: v is (B, K, 2).  Same formulas as cpm.evolution.metrics
+    """stats() vectorised over draws: v is (B, K, 2).  Same formulas as cpm.protocell.metrics
     (runs that did not move are kept in the angles here; none occurs in these pools)."""
     d = np.hypot(v[..., 0], v[..., 1])
     m = v.mean(axis=1)
@@ -220,8 +220,8 @@ def compare(a: np.ndarray, b: np.ndarray, t: int, rng) -> dict:
 # ---------------------------------------------------------------------------------- part 2
 def ranking_genomes(n_random: int) -> list:
     """The named genomes plus ``n_random`` random GA genomes (fixed seed, at least 2 cells)."""
-    from cpm.evolution.ga import GAParams, random_genome
-    from cpm.evolution.genome import resolve_genome
+    from cpm.protocell.ga import GAParams, random_genome
+    from cpm.protocell.genome import resolve_genome
     out = [(name, str(resolve_genome(name)[0])) for name in RANK_NAMED]
     rng = np.random.default_rng(RANDOM_GENOME_SEED)
     while len(out) < len(RANK_NAMED) + n_random:
@@ -445,7 +445,7 @@ def plot(est: dict, rank: dict, path: str, engine_rows=None) -> None:
 def retime(pool_desc: dict, version=None) -> dict:
     """Run 0 of a cached pool again with the code as it is now: CPU seconds per cycle now vs
     when the pool was simulated, and whether the track is bit-identical to the cached one."""
-    from cpm.evolution.replicates import RunTask, run_task, warm_up
+    from cpm.protocell.replicates import RunTask, run_task, warm_up
     from cpm.rng import derive_seed
     T, sampler, seed = pool_desc["T"], pool_desc["sampler"], pool_desc["seed"]
     version = None if pool_desc["cc3d_version"] == "4.2.4" else pool_desc["cc3d_version"]

@@ -3,7 +3,7 @@ time of one full evolution (population 32 × 50 generations, T = 10, K = 4) proj
 
     python benchmarks/evolve_throughput.py [--generations 1] [--workers 1,2] [--json out/bench/evolve_throughput.json]
 
-Runs `cpm evolve`'s own loop (cpm.evolution.evolve.run) on models/protocell/evolve.yaml with
+Runs `cpm evolve`'s own loop (cpm.protocell.evolve.run) on models/protocell/evolve.yaml with
 the real simulation fitness for --generations generations per worker count, in a fresh output
 folder each time; wall seconds (the quantity the target is stated in; run it on an otherwise idle
 machine).  Target (evolution issue): one full evolution under 30 minutes here.
@@ -35,8 +35,8 @@ def main(argv=None):
     ap.add_argument("--json", default="out/bench/evolve_throughput.json")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
-    from cpm.evolution import evolve as E
-    from cpm.evolution.replicates import warm_up
+    from cpm.protocell import evolve as E
+    from cpm.protocell.replicates import warm_up
     warm_up()
     cfg = E.load_config(CONFIG, {"generations": args.generations, "seed": args.seed,
                                  "population": args.population, "cycles": args.cycles})

@@ -31,7 +31,7 @@ GENOME = "5350305554554405444054044"          # evolved, trial 1 (25 cells but f
 
 
 def timed_evaluations(genome, runs, cycles, jobs, repeats, seed0=100):
-    from cpm.evolution import evaluate
+    from cpm.protocell import evaluate
     secs, evs = [], []
     for k in range(repeats):
         t = time.perf_counter()
@@ -63,8 +63,8 @@ def main(argv=None):
     ap.add_argument("--json", default="out/bench/protocell_eval.json")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
-    from cpm.evolution import evaluate, metrics as M
-    from cpm.evolution.replicates import default_jobs, pool, warm_up
+    from cpm.protocell import evaluate, metrics as M
+    from cpm.protocell.replicates import default_jobs, pool, warm_up
     reps = args.repeats or (1 if args.quick else 3)
     jobs = default_jobs()
     out = {"machine": machine(), "genome": GENOME, "jobs_all": jobs, "target_s": 2.0}

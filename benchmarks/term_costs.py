@@ -78,7 +78,7 @@ def main(argv=None):
     ap.add_argument("--json", default="out/bench/term_costs.json")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
-    import cpm.evolution.replicates as R
+    import cpm.protocell.replicates as R
     import cpm.energy.focal_point_plasticity as F
     from steppables import run_steppables
     R.warm_up()

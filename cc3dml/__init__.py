@@ -1,4 +1,4 @@
-"""CC3DML front end: CompuCell3D model files -> frozen ``cc3dml.spec`` dataclasses.
+"""CC3DML front end: CompuCell3D model files -> frozen ``cpm.model.spec`` dataclasses.
 
 No numba here: this package only reads and checks models.
 """

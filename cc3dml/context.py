@@ -11,7 +11,7 @@ from typing import Any, Iterable, Optional
 
 from .errors import Diagnostics, did_you_mean, suggest
 from .shells import lattice_ndim, order_for_distance
-from .spec import Source
+from cpm.model.spec import Source
 from .values import ValueProblem, parse_float, parse_int
 
 _MISSING = object()

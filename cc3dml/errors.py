@@ -24,7 +24,7 @@ from typing import Any, Optional
 
 from cpm.model.names import did_you_mean, suggest  # noqa: F401  (re-exported for the parsers)
 
-from .spec import Source
+from cpm.model.spec import Source
 
 ERROR = "error"
 NOT_IMPLEMENTED = "not_implemented"

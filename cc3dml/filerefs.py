@@ -5,7 +5,7 @@ A reference that leaves the project folder (an absolute path, ``../``, or a symb
 out of it) gets a warning at the referencing element: CompuCell3D projects keep their files
 under the folder of the .cc3d file (the XML file's folder for a bare .xml), and a model
 copied elsewhere would read someone else's file.  Such a file is still read (it may be
-meant), but messages about it quote none of its content (``cpm.io.excerpt``: inside the
+meant), but messages about it quote none of its content (``cpm.model.excerpt``: inside the
 project, at most one truncated line).
 """
 from __future__ import annotations

@@ -117,7 +117,7 @@ def _box_pixels(b) -> int:
 
 def _initializer_cells_and_box(model, dims) -> tuple[int, int]:
     """(highest cell id the initializers create, pixels of their largest box)."""
-    from .spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
+    from cpm.model.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
     nx, ny, nz = dims
     n_cells, biggest = 0, 0
     for init in model.initializers:
@@ -146,7 +146,7 @@ def _initializer_cells_and_box(model, dims) -> tuple[int, int]:
 
 def estimate(model) -> MemoryEstimate:
     """The memory a run of ``model`` (a ModelSpec) needs, by part."""
-    from .spec import DiffusionSolverFESpec, ReactionDiffusionSolverFESpec
+    from cpm.model.spec import DiffusionSolverFESpec, ReactionDiffusionSolverFESpec
     dims = tuple(int(d) for d in model.potts.dim)
     nx, ny, nz = dims
     sites = nx * ny * nz

@@ -1,4 +1,4 @@
-"""CC3DML -> :class:`~cc3dml.spec.ModelSpec`.
+"""CC3DML -> :class:`~cpm.model.spec.ModelSpec`.
 
 Entry points:
 
@@ -27,7 +27,7 @@ from .plugins import registry
 from .plugins.base import PLUGIN, ROLE_INITIALIZER, STEPPABLE
 from .potts import parse_metadata, parse_potts
 from .project import effective_version, is_version, read_project
-from .spec import CellTypeSpec, ModelSpec, PluginSpec, ProjectSpec, PottsSpec, SteppableSpec, Source
+from cpm.model.spec import CellTypeSpec, ModelSpec, PluginSpec, ProjectSpec, PottsSpec, SteppableSpec, Source
 from .xmlsafe import entity_nodes, parse_bytes
 
 ROOT_CHILDREN = ("Metadata", "Potts", "Plugin", "Steppable", "Extensions", "SkipSchemaValidation")

@@ -11,7 +11,7 @@ from typing import Optional
 
 from .context import ParseContext
 from .errors import did_you_mean
-from .spec import PottsSpec
+from cpm.model.spec import PottsSpec
 
 KNOWN = (
     "Dimensions", "Steps", "Temperature", "FluctuationAmplitude", "CellMotility",

@@ -3,7 +3,7 @@
 Root ``<Simulation version="...">`` with ``XMLScript``, ``PythonScript``, ``Resource``
 (Type, Module, Origin, Copy attributes) and ``PIFFile`` children; every path is relative
 to the folder of the ``.cc3d`` file.  :func:`load_project` returns a
-:class:`~cc3dml.spec.ProjectSpec`; a project without XMLScript is fine here (the Python
+:class:`~cpm.model.spec.ProjectSpec`; a project without XMLScript is fine here (the Python
 script may build the XML), ``cc3dml.parse.load_model`` then needs the XML from the caller.
 """
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Optional
 from .context import ParseContext, xpath_of
 from .errors import Diagnostics
 from .filerefs import check_inside
-from .spec import ProjectSpec, ResourceSpec, Source
+from cpm.model.spec import ProjectSpec, ResourceSpec, Source
 from .xmlsafe import entity_nodes, parse_bytes
 
 KNOWN = ("XMLScript", "PythonScript", "Resource", "PIFFile", "ParameterScan", "SerializeSimulation",

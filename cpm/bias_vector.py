@@ -115,7 +115,7 @@ def steppable_specs(model) -> list:
     """The model's BiasVectorSteppable specs; with ImplicitMotility and none declared, the one
     CompuCell3D's ImplicitMotility extraInit loads (no XML: white, frequency 1, added after the
     XML steppables)."""
-    from cc3dml.spec import BiasVectorSteppableSpec
+    from cpm.model.spec import BiasVectorSteppableSpec
     declared = [s for s in model.steppables if isinstance(s, BiasVectorSteppableSpec)]
     if declared or model.plugin("ImplicitMotility") is None:
         return declared

@@ -1,6 +1,6 @@
 """Simulation: state, kernels and the CompuCell3D run schedule.
 
-Built from a ``cc3dml.spec.ModelSpec``.  Holds the lattice, the cell table, one term
+Built from a ``cpm.model.spec.ModelSpec``.  Holds the lattice, the cell table, one term
 object per declared energy term and the jitted kernel module for exactly those
 terms (``cpm.kernels.compose``).  Every pixel write — sampler, initializers,
 steppables — goes through the kernel's ``set_pixel``.
@@ -22,7 +22,7 @@ from cpm.energy import make_term
 from cpm.kernels.compose import TermKernel, load_kernels
 from cpm.lattice import Lattice
 from cpm.neighbors import flat_table, offsets as neighbor_offsets
-from cpm.versions import Semantics
+from cpm.model.versions import Semantics
 
 SAMPLERS = ("exact", "boundary")
 

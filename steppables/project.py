@@ -179,10 +179,10 @@ def run_project(path, args, out) -> int:
         except RunInterrupted as e:
             if pg.session is None:
                 raise                                  # nothing ran yet: cpm.cli reports it
-            from cpm.commands.run import interrupted_line
+            from cpm.cli.run import interrupted_line
             steps = pg.session.runner.steps if pg.session.runner is not None else "?"
             if not args.quiet and pg.summary is not None:
-                from cpm.commands.run import print_summary
+                from cpm.cli.run import print_summary
                 print_summary(pg.summary, out, time.perf_counter() - t0)
             print(interrupted_line(e if e.result is not None else RunInterrupted(e.signum, pg.result),
                                    steps, out, not args.quiet), file=sys.stderr)
@@ -207,9 +207,9 @@ def run_project(path, args, out) -> int:
         write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
         summary, result = pg.summary, pg.result
     if not args.quiet and summary is not None:
-        from cpm.commands.run import print_summary
+        from cpm.cli.run import print_summary
         print_summary(summary, out, time.perf_counter() - t0)
-    from cpm.commands.run import replay_status
+    from cpm.cli.run import replay_status
     return replay_status(result)
 
 

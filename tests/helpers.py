@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cc3dml.spec import (CellTypeSpec, ContactCompartmentParams, ContactInternalParams, ContactParams, ModelSpec, PluginSpec, PottsSpec, SurfaceParams,
+from cpm.model.spec import (CellTypeSpec, ContactCompartmentParams, ContactInternalParams, ContactParams, ModelSpec, PluginSpec, PottsSpec, SurfaceParams,
                          VolumeParams)
 
 

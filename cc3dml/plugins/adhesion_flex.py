@@ -20,7 +20,7 @@ compiler shared with FocalPointPlasticity's LinkConstituentLaw (no Python evalua
 """
 from __future__ import annotations
 
-from ..spec import AdhesionFlexParams
+from cpm.model.spec import AdhesionFlexParams
 from .base import ElementParser
 from .contact import neighborhood, require_celltype
 from cpm.model.expr import LawError, compile_law

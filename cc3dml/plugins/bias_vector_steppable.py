@@ -14,7 +14,7 @@ when the model does not declare it.
 """
 from __future__ import annotations
 
-from ..spec import BiasVectorSteppableSpec
+from cpm.model.spec import BiasVectorSteppableSpec
 from ..values import ValueProblem, parse_int
 from .base import ROLE_STEPPABLE, STEPPABLE, ElementParser
 

@@ -1,7 +1,7 @@
 """<Steppable Type="BlobInitializer">: square cells whose corners lie in a disc (§6.6)."""
 from __future__ import annotations
 
-from ..spec import BlobInitializerSpec, BlobRegion
+from cpm.model.spec import BlobInitializerSpec, BlobRegion
 from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser
 from .uniform_initializer import grid_params, point
 

@@ -7,7 +7,7 @@ The result is a list of CellTypeSpec sorted by id; ``ctx.types`` is filled in.
 """
 from __future__ import annotations
 
-from ..spec import CellTypeSpec
+from cpm.model.spec import CellTypeSpec
 from .base import ElementParser
 
 MAX_TYPE_ID = 255       # CompuCell3D stores type ids in an unsigned char

@@ -13,9 +13,9 @@ be switched on one by one with ``cell.connectivityOn``.
 """
 from __future__ import annotations
 
-from cpm.versions import parse_version
+from cpm.model.versions import parse_version
 
-from ..spec import ConnectivityGlobalParams, ConnectivityParams
+from cpm.model.spec import ConnectivityGlobalParams, ConnectivityParams
 from .base import ElementParser
 
 

@@ -7,7 +7,7 @@ The neighbourhood comes from ``<Depth>`` (a distance; it wins, as in CompuCell3D
 """
 from __future__ import annotations
 
-from ..spec import ContactParams
+from cpm.model.spec import ContactParams
 from .base import ElementParser
 
 KNOWN = ("Energy", "NeighborOrder", "Depth", "WeightEnergyByDistance")

@@ -10,7 +10,7 @@ unreachable), so it is accepted with a warning and ignored.
 """
 from __future__ import annotations
 
-from ..spec import ContactCompartmentParams, ContactInternalParams
+from cpm.model.spec import ContactCompartmentParams, ContactInternalParams
 from .base import ElementParser
 from .contact import energy_table, neighborhood, require_celltype, warn_missing_pairs
 

@@ -17,7 +17,7 @@ uninitialised; here it is 0 (warned).
 """
 from __future__ import annotations
 
-from ..spec import ContactMultiCadParams
+from cpm.model.spec import ContactMultiCadParams
 from .base import ElementParser
 from .contact import energy_table, neighborhood, require_celltype, warn_missing_pairs
 

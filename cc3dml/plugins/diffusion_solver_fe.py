@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 from ..errors import did_you_mean
-from ..spec import (BC_DERIVATIVE, BC_PERIODIC, BC_VALUE, DiffusionFieldSpec, DiffusionSolverFESpec, Source)
+from cpm.model.spec import (BC_DERIVATIVE, BC_PERIODIC, BC_VALUE, DiffusionFieldSpec, DiffusionSolverFESpec, Source)
 from ..values import ValueProblem, parse_int
 from .base import ROLE_STEPPABLE, STEPPABLE, ElementParser
 
@@ -158,7 +158,7 @@ def _resolve_path(ctx, name: str) -> str:
 
 def _read_file(ctx, el, fs: DiffusionFieldSpec) -> None:
     from ..filerefs import check_inside
-    from cpm.io.concentration import MAX_PROBLEMS, ConcentrationFileError, read_concentration_file
+    from cpm.model.concentration import MAX_PROBLEMS, ConcentrationFileError, read_concentration_file
     name = _text(el)
     if not name:
         ctx.error(el, "empty <ConcentrationFileName>", "give the file's path relative to the project folder")

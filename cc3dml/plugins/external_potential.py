@@ -9,7 +9,7 @@ ExternalPotential loads CenterOfMass.
 from __future__ import annotations
 
 from ..context import element_children
-from ..spec import ExternalPotentialParams
+from cpm.model.spec import ExternalPotentialParams
 from .base import ElementParser
 
 KNOWN = ("Algorithm", "Lambda", "ExternalPotentialParameters")

@@ -25,7 +25,7 @@ from typing import Optional
 
 from cpm.model.expr import BUILTIN_VARS, LawError, compile_law
 
-from ..spec import FocalPointPlasticityParams, FPPPairParams
+from cpm.model.spec import FocalPointPlasticityParams, FPPPairParams
 from .base import ElementParser
 
 KNOWN = ("Local", "Parameters", "InternalParameters", "NeighborOrder", "MaxTotalNumberOfLinks",

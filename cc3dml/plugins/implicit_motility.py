@@ -12,7 +12,7 @@ engine adds that steppable, cpm/bias_vector.py).
 """
 from __future__ import annotations
 
-from ..spec import ImplicitMotilityParams
+from cpm.model.spec import ImplicitMotilityParams
 from .base import ElementParser
 
 NAME = "ImplicitMotility"

@@ -7,7 +7,7 @@ LengthConstraint loads MomentOfInertia (which loads CenterOfMass and VolumeTrack
 """
 from __future__ import annotations
 
-from ..spec import LengthConstraintParams
+from cpm.model.spec import LengthConstraintParams
 from .base import ElementParser
 
 KNOWN = ("LengthEnergyParameters",)

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import os
 
-from cpm.io.excerpt import Excerpt
-from cpm.io.pif import PifError, read_pif
+from cpm.model.excerpt import Excerpt
+from cpm.model.pif import PifError, read_pif
 
 from ..errors import did_you_mean
 from ..filerefs import check_inside
-from ..spec import PIFInitializerSpec
+from cpm.model.spec import PIFInitializerSpec
 from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser
 
 MAX_BOX_ERRORS = 20
@@ -86,7 +86,7 @@ def parse(el, ctx):
                                  f"({axis} must be in 0..{n - 1})", None))
         if ctx.has_celltype_plugin or ctx.types:
             if b.type_name not in ctx.types:
-                # the name is the file's content: quoted once (cpm.io.excerpt), then by line only
+                # the name is the file's content: quoted once (cpm.model.excerpt), then by line only
                 q = excerpt(b.type_name)
                 msgs.append((f"unknown cell type {q}" if q else "unknown cell type",
                              did_you_mean(b.type_name, ctx.types, "cell types") if q else None))

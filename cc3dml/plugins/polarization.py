@@ -12,7 +12,7 @@ CellOrientationEnergy value in its recorded traces is 0), so the term contribute
 from __future__ import annotations
 
 from ..context import element_children
-from ..spec import CellOrientationParams
+from cpm.model.spec import CellOrientationParams
 from .base import ElementParser
 
 ALGORITHMS = {"pixelbased": "PixelBased", "centerofmassbased": "CenterOfMassBased"}

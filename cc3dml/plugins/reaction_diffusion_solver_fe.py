@@ -19,7 +19,7 @@ and ``UseBoxWatcher``; the fields' ``DeltaT``, ``ExtraTimesPerMCS``, ``DoNotDiff
 """
 from __future__ import annotations
 
-from ..spec import ReactionDiffusionSolverFESpec
+from cpm.model.spec import ReactionDiffusionSolverFESpec
 from .base import ROLE_STEPPABLE, STEPPABLE, ElementParser
 from .diffusion_solver_fe import KNOWN as _FE_KNOWN, UNUSED as _FE_UNUSED, SolverDialect, parse_solver
 

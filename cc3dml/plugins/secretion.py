@@ -2,7 +2,7 @@
 effect on the dynamics, §5.5); per-field secretion is not implemented yet."""
 from __future__ import annotations
 
-from ..spec import SecretionParams
+from cpm.model.spec import SecretionParams
 from .base import ElementParser
 
 

@@ -5,7 +5,7 @@ SurfaceTracker's order only when SurfaceTracker is not loaded before Surface.
 """
 from __future__ import annotations
 
-from ..spec import SurfaceParams
+from cpm.model.spec import SurfaceParams
 from .base import ElementParser
 from .volume import parse_target_lambda
 

@@ -3,7 +3,7 @@ NeighborTracker, PixelTracker, BoundaryPixelTracker, MomentOfInertia (§5)."""
 from __future__ import annotations
 
 from ..context import element_children
-from ..spec import BoundaryPixelTrackerParams, SurfaceTrackerParams
+from cpm.model.spec import BoundaryPixelTrackerParams, SurfaceTrackerParams
 from .base import ElementParser
 
 

@@ -1,7 +1,7 @@
 """<Steppable Type="UniformInitializer">: a grid of square cells in boxes (§6.6)."""
 from __future__ import annotations
 
-from ..spec import UniformInitializerSpec, UniformRegion
+from cpm.model.spec import UniformInitializerSpec, UniformRegion
 from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser
 
 

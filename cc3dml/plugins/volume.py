@@ -5,7 +5,7 @@ is present, else ``global`` when TargetVolume is present, else ``by_cell``.
 """
 from __future__ import annotations
 
-from ..spec import VolumeParams
+from cpm.model.spec import VolumeParams
 from .base import ElementParser
 
 KNOWN = ("TargetVolume", "LambdaVolume", "VolumeEnergyParameters", "VolumeEnergyExpression")

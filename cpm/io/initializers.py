@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cc3dml.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
+from cpm.model.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
 from cpm import rng as rngmod
 
 
@@ -26,7 +26,7 @@ def apply_initializers(sim) -> None:
 
 def apply_pif(sim, path: str) -> dict[int, int]:
     """Apply a PIF file; returns {PIF cell id: engine cell id}."""
-    from cpm.io.pif import read_pif
+    from cpm.model.pif import read_pif
     boxes = read_pif(path)
     return apply_pif_boxes(sim, boxes)
 

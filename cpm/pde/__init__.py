@@ -10,7 +10,7 @@ from __future__ import annotations
 
 def build(sim):
     """(ChemicalFields, [solver, ...]) for the model's PDE steppables (empty when it has none)."""
-    from cc3dml.spec import DiffusionSolverFESpec, ReactionDiffusionSolverFESpec
+    from cpm.model.spec import DiffusionSolverFESpec, ReactionDiffusionSolverFESpec
     from cpm.pde.fields import ChemicalFields
     specs = [s for s in sim.model.steppables if isinstance(s, (DiffusionSolverFESpec, ReactionDiffusionSolverFESpec))]
     names = [f.name for s in specs for f in s.fields]

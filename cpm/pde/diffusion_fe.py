@@ -39,7 +39,7 @@ import math
 import numpy as np
 from numba import njit
 
-from cc3dml.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE
+from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE
 from cpm.cells import TYPE
 from cpm.energy.focal_point_plasticity import eval_custom
 from cpm.neighbors import neighbor_index, offsets as neighbor_offsets

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from cpm.cli import main as cli
-from cpm.io.excerpt import WIDTH
+from cpm.model.excerpt import WIDTH
 
 ROOT = Path(__file__).resolve().parents[2]
 SECRET = "root:$6$Zq8VbS1x$Ka9sLwQ3dTnM0pRy7uVfXc2eHj5gB4iNoPlKmJhGtFrEdCsAxZ:19000:0:99999:7:::"

@@ -92,7 +92,7 @@ def test_measure_out_is_checked_before_measuring(tmp_path):
 
 
 def test_measure_prints_its_result_before_writing_files(tmp_path, capsys, monkeypatch):
-    from cpm.commands import measure
+    from cpm.cli import measure
 
     def disk_full(*a, **k):
         raise OSError(errno.ENOSPC, "No space left on device", str(tmp_path / "m" / "measure.json"))

@@ -71,7 +71,7 @@ def test_python_project_warnings_are_printed_too(tmp_path, capsys):
 
 
 def test_unexpected_error_is_one_line_and_debug_shows_the_traceback(tmp_path, capsys, monkeypatch):
-    from cpm.commands import validate
+    from cpm.cli import validate
 
     def broken(args):
         raise ZeroDivisionError("division by zero in the checker")

@@ -104,7 +104,7 @@ def test_secretion_happened_between_the_sweeps(tmp_path):
 
     rec, ours, res, sim = regenerate(tmp_path, "amoebae_2D_secretion_test_run", on_step=record)
     assert len(seen) == 41
-    from cpm.io.concentration import read_concentration_file
+    from cpm.model.concentration import read_concentration_file
     xyz, v = read_concentration_file(str(CONFORMANCE / "amoebae_2D_secretion_test_run" / "Simulation" /
                                          "amoebaConcentrationField_2D.txt"))
     start = np.zeros(sim.lattice.dims, dtype=np.float32)

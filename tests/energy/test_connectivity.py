@@ -13,7 +13,7 @@ from collections import deque
 import numpy as np
 import pytest
 
-from cc3dml.spec import ConnectivityGlobalParams, ConnectivityParams, PluginSpec
+from cpm.model.spec import ConnectivityGlobalParams, ConnectivityParams, PluginSpec
 from cpm.cells import CONN_ON, TYPE, VOLUME
 from cpm.energy.connectivity import ConnectivityTerm
 from cpm.simulation import Simulation

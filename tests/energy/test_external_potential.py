@@ -11,7 +11,7 @@ from the tracked COMs on periodic lattices.
 import numpy as np
 import pytest
 
-from cc3dml.spec import ExternalPotentialParams, PluginSpec
+from cpm.model.spec import ExternalPotentialParams, PluginSpec
 from cpm.cells import LAMBDA_VEC_X, TYPE, VOLUME, XCM
 from cpm.simulation import Simulation
 from tests.helpers import contact, fill_random_cells, make_model, volume

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from cpm.model.expr import compile_law, evaluate_law
-from cc3dml.spec import ContactParams, PluginSpec
+from cpm.model.spec import ContactParams, PluginSpec
 from cpm.energy import focal_point_plasticity as F
 from cpm.energy.focal_point_plasticity import get_plugin
 from cpm.simulation import Simulation

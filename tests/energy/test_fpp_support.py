@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cc3dml.spec import FocalPointPlasticityParams, FPPPairParams, PluginSpec
+from cpm.model.spec import FocalPointPlasticityParams, FPPPairParams, PluginSpec
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME
 from cpm.energy import focal_point_plasticity as F
 from cpm.energy.focal_point_plasticity import get_plugin

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from cc3dml.spec import ImplicitMotilityParams, PluginSpec
+from cpm.model.spec import ImplicitMotilityParams, PluginSpec
 from cpm.cells import BIAS_VEC_X, LAMBDA_MOTILITY, TYPE, VOLUME
 from cpm.kernels.compose import state_view
 from cpm.simulation import Simulation

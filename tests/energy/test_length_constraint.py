@@ -10,7 +10,7 @@ double in every version.
 import numpy as np
 import pytest
 
-from cc3dml.spec import LengthConstraintParams, PluginSpec
+from cpm.model.spec import LengthConstraintParams, PluginSpec
 from cpm.cells import SX, SXX, SXY, SXZ, SYZ, VOLUME
 from cpm.energy.length_constraint import (axes_3d, cubic_roots_real, inertia_tensor, semiaxes,
                                           _sums_from_lattice)

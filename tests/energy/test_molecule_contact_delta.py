@@ -8,7 +8,7 @@ import zlib
 import numpy as np
 import pytest
 
-from cc3dml.spec import AdhesionFlexParams, ContactLocalProductParams, ContactMultiCadParams, PluginSpec
+from cpm.model.spec import AdhesionFlexParams, ContactLocalProductParams, ContactMultiCadParams, PluginSpec
 from cpm.simulation import Simulation
 from tests.energy.test_delta_matches_total import GEOMS, _check
 from tests.helpers import fill_random_cells, make_model

@@ -94,7 +94,7 @@ def test_on_demand_queries_equal_brute_force(geom):
 
 
 def test_declaring_trackers_adds_nothing_to_the_kernel():
-    from cc3dml.spec import PluginSpec
+    from cpm.model.spec import PluginSpec
     base = make_model((12, 12, 1), plugins=[volume()])
     with_trackers = make_model((12, 12, 1), plugins=[volume(), PluginSpec("NeighborTracker"),
                                                      PluginSpec("PixelTracker"),
@@ -105,7 +105,7 @@ def test_declaring_trackers_adds_nothing_to_the_kernel():
 
 
 def test_boundary_order_defaults_to_the_tracker_xml():
-    from cc3dml.spec import BoundaryPixelTrackerParams, PluginSpec
+    from cpm.model.spec import BoundaryPixelTrackerParams, PluginSpec
     model = make_model((12, 12, 1), plugins=[volume(),
                                              PluginSpec("BoundaryPixelTracker", BoundaryPixelTrackerParams(2))])
     sim = Simulation(model, sampler="exact", seed=1)

@@ -9,9 +9,9 @@ import time
 import numpy as np
 import pytest
 
-from cpm.evolution import evolve as E
-from cpm.evolution import ga
-from cpm.evolution.genome import CODES, Genome
+from cpm.protocell import evolve as E
+from cpm.protocell import ga
+from cpm.protocell.genome import CODES, Genome
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, "models", "protocell", "evolve.yaml")

@@ -8,8 +8,8 @@ import os
 import pytest
 
 from cpm.cli import main as cli_main
-from cpm.evolution import evolve as E
-from cpm.evolution.genome import GenomeError, Genome, build_layout
+from cpm.protocell import evolve as E
+from cpm.protocell.genome import GenomeError, Genome, build_layout
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, "models", "protocell", "evolve.yaml")
@@ -117,7 +117,7 @@ def test_damaged_checkpoint_is_one_clear_message(done3, tmp_path, capsys, damage
 
 
 def test_checkpoint_is_a_typed_versioned_record(done3):
-    from cpm.evolution.checkpoint import SCHEMA_VERSION, Checkpoint, GenerationRecord
+    from cpm.protocell.checkpoint import SCHEMA_VERSION, Checkpoint, GenerationRecord
     ck = E.load_checkpoint(done3)
     assert isinstance(ck, Checkpoint) and ck.schema_version == SCHEMA_VERSION == 1
     assert [h.generation for h in ck.history] == [0, 1, 2] and isinstance(ck.history[0], GenerationRecord)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from cc3dml.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE, DiffusionSolverFESpec
+from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE, DiffusionSolverFESpec
 from fe_helpers import errors, model_xml, one_error, parse
 
 

@@ -10,8 +10,8 @@ import re
 import pytest
 
 from cc3dml import ModelErrors, load_model, load_project, parse_xml_string
-from cpm.io.excerpt import WIDTH
-from cpm.io.pif import PifError, read_pif
+from cpm.model.excerpt import WIDTH
+from cpm.model.pif import PifError, read_pif
 from fe_helpers import model_xml
 
 SECRET = "root:$6$Zq8VbS1x$Ka9sLwQ3dTnM0pRy7uVfXc2eHj5gB4iNoPlKmJhGtFrEdCsAxZ:19000:0:99999:7:::"
@@ -86,7 +86,7 @@ def test_binary_pif_is_one_error_at_the_reference(tmp_path):
 
 
 def test_unreadable_pif_is_named_at_the_reference(tmp_path, monkeypatch):
-    import cpm.io.pif as pifmod
+    import cpm.model.pif as pifmod
     (tmp_path / "cells.piff").write_text(SECRETS)
     real_open = open
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from cc3dml.plugins import registry
 from cc3dml.plugins.base import PLUGIN, STEPPABLE
-from cc3dml.spec import BiasVectorSteppableSpec
+from cpm.model.spec import BiasVectorSteppableSpec
 from fe_helpers import messages, model_xml, parse
 
 MOT = '<Plugin Name="ImplicitMotility">{}</Plugin>'

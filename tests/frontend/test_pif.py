@@ -1,9 +1,9 @@
-"""cpm.io.pif (both formats, errors) and PIF validation against the model."""
+"""cpm.model.pif (both formats, errors) and PIF validation against the model."""
 from __future__ import annotations
 
 import pytest
 
-from cpm.io.pif import PifBox, PifError, parse_pif_text, read_pif, write_pif
+from cpm.model.pif import PifBox, PifError, parse_pif_text, read_pif, write_pif
 from fe_helpers import errors, model_xml, parse
 
 PLAIN = """# a comment

@@ -2,7 +2,7 @@
 wrong, what would be right), what CompuCell3D reads without using, and its fields for Chemotaxis."""
 from __future__ import annotations
 
-from cc3dml.spec import ReactionDiffusionSolverFESpec
+from cpm.model.spec import ReactionDiffusionSolverFESpec
 from fe_helpers import model_xml, one_error, parse
 
 

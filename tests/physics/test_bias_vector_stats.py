@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from cc3dml.spec import BiasVectorSteppableSpec, ImplicitMotilityParams, PluginSpec
+from cpm.model.spec import BiasVectorSteppableSpec, ImplicitMotilityParams, PluginSpec
 from cpm.bias_vector import BiasVectorSteppable, flat_axis
 from cpm.cells import BIAS_VEC_X, TYPE
 from cpm.simulation import Simulation

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from cc3dml.spec import ContactParams, ImplicitMotilityParams, PluginSpec
+from cpm.model.spec import ContactParams, ImplicitMotilityParams, PluginSpec
 from cpm.simulation import Simulation
 from steppables import SteppableBasePy, run_steppables
 from tests.helpers import make_model, volume

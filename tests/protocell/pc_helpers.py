@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.evolution.replicates import RunTask, build_simulation
+from cpm.protocell.replicates import RunTask, build_simulation
 
 
 def run_with_probe(genome, cycles=1, seed=1, zone=120, cc3d_version=None, vectorised=True, every=10,
@@ -32,7 +32,7 @@ def run_with_probe(genome, cycles=1, seed=1, zone=120, cc3d_version=None, vector
 def fpp_links(sim):
     """[(a, b, target, lambda, maxd)] of the live regular links."""
     from cpm.energy import focal_point_plasticity as F
-    from cpm.evolution.fastpath import fpp_term
+    from cpm.protocell.fastpath import fpp_term
     t = fpp_term(sim)
     live = np.flatnonzero((t.li[:, F.L_ALIVE] != 0) & (t.li[:, F.L_KIND] == F.K_REG))
     return [(int(t.li[l, F.L_A]), int(t.li[l, F.L_B]), float(t.lf[l, F.F_L0]), float(t.lf[l, F.F_LAM]),

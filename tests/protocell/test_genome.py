@@ -1,8 +1,8 @@
-"""Genome strings, named genomes, layouts, scaling, zones and the PIF (cpm.evolution.genome)."""
+"""Genome strings, named genomes, layouts, scaling, zones and the PIF (cpm.protocell.genome)."""
 import numpy as np
 import pytest
 
-from cpm.evolution.genome import (CELL_DIAMETER, Genome, GenomeError, build_layout, cell_lines, check_zone,
+from cpm.protocell.genome import (CELL_DIAMETER, Genome, GenomeError, build_layout, cell_lines, check_zone,
                                   corner_offset, named_genomes, pif_boxes, resolve_genome, wall_lines)
 
 RIGHT = "4444444444544455555555555"

@@ -1,10 +1,10 @@
-"""The paper's metrics on synthetic displacement vectors (cpm.evolution.metrics)."""
+"""The paper's metrics on synthetic displacement vectors (cpm.protocell.metrics)."""
 import math
 
 import numpy as np
 import pytest
 
-from cpm.evolution import metrics as M
+from cpm.protocell import metrics as M
 
 
 def polar(r, deg):

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cpm.evolution.replicates import PROJECT_FILE, RunTask, build_simulation, model_spec, steps_for_cycles
+from cpm.protocell.replicates import PROJECT_FILE, RunTask, build_simulation, model_spec, steps_for_cycles
 
 DOC = Path(__file__).resolve().parents[3] / "shared" / "paper" / "PROTOCELL-MODEL.md"
 
@@ -173,7 +173,7 @@ def test_steppables_set_the_documented_constraints():
                                               (500, 1, -1)])
 def test_actuation_schedule(mcs, early, late):
     """Active1 expands in stages 1-2, Active2 in stages 2-3 (stage = floor(mcs/100) mod 4)."""
-    from cpm.evolution.replicates import steppable_module
+    from cpm.protocell.replicates import steppable_module
     act = steppable_module().ActuationSteppable(frequency=10)
     act.my_period, act.my_num_act = EXPECTED["period"], 2
     stage = act.stage(mcs)

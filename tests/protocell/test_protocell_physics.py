@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from cpm.cells import LEN_TARGET, TARGET_VOLUME, VOLUME
-from cpm.evolution.fastpath import count_disconnected
+from cpm.protocell.fastpath import count_disconnected
 
 from pc_helpers import components, contact_edges, fpp_links, protocell_ids, run_with_probe
 

@@ -5,16 +5,16 @@ import pickle
 import numpy as np
 import pytest
 
-from cpm.evolution import evaluate, evaluate_many
-from cpm.evolution.genome import GenomeError
-from cpm.evolution.replicates import RunTask, _tasks_for, run_task
+from cpm.protocell import evaluate, evaluate_many
+from cpm.protocell.genome import GenomeError
+from cpm.protocell.replicates import RunTask, _tasks_for, run_task
 from cpm.rng import derive_seed
 
 TWO = "4000050000000000000000000"
 
 
 def test_each_run_seed_is_derived_from_the_master_seed():
-    from cpm.evolution.genome import Genome
+    from cpm.protocell.genome import Genome
     tasks = _tasks_for(Genome.parse(TWO), 5, 1, 123, "cartesian", 1, 100, 1, None, "boundary", True, False, 0)
     assert [t.seed for t in tasks] == [derive_seed(123, l) for l in range(5)]
     assert [t.index for t in tasks] == list(range(5))
@@ -90,7 +90,7 @@ def test_several_zones_per_lattice_hold_independent_replicates():
 def test_one_or_four_zones_per_lattice_give_the_same_statistics():
     """Same genome, K = 16 runs as 16 lattices of one zone and as 4 lattices of four zones:
     permutation tests on distance, dx and dy find no difference (p > 0.001 each)."""
-    from cpm.evolution import metrics as M
+    from cpm.protocell import metrics as M
     kw = dict(runs=16, cycles=2, zone=120, jobs=None)
     one = evaluate("hand-crafted-right", zones_per_lattice=1, seed=31, **kw)
     four = evaluate("hand-crafted-right", zones_per_lattice=4, seed=32, **kw)
@@ -103,7 +103,7 @@ def test_one_or_four_zones_per_lattice_give_the_same_statistics():
 def test_run_results_round_trip_exactly_through_the_task_store(tmp_path):
     """What cpm reproduce keeps in DIR/runs/: a RunResult as JSON and back, bit for bit; a second
     run_tasks with the same tasks reads every result from the store instead of running."""
-    from cpm.evolution.replicates import decode_result, encode_result, run_tasks, task_key
+    from cpm.protocell.replicates import decode_result, encode_result, run_tasks, task_key
     from cpm.tasks import JsonDir
     t = RunTask(genome=TWO, cycles=1, seed=5, zone=64, tag="row-a")
     r = run_task(t)

@@ -1,13 +1,13 @@
 """The protocell model at 2 pixels per µm (20 px cells): lengths × 2, λ rescaled so that the
-energy of the same physical configuration is unchanged (cpm.evolution.resolution's table),
+energy of the same physical configuration is unchanged (cpm.protocell.resolution's table),
 layout in pixels, measurements in µm."""
 import numpy as np
 import pytest
 
-from cpm.evolution import evaluate, resolve_genome
-from cpm.evolution.genome import CELL_DIAMETER, build_layout, cell_lines, Genome
-from cpm.evolution.replicates import RunTask, build_simulation, model_spec, steppable_module
-from cpm.evolution.resolution import check_resolution, rescale_model, steppable_params
+from cpm.protocell import evaluate, resolve_genome
+from cpm.protocell.genome import CELL_DIAMETER, build_layout, cell_lines, Genome
+from cpm.protocell.replicates import RunTask, build_simulation, model_spec, steppable_module
+from cpm.protocell.resolution import check_resolution, rescale_model, steppable_params
 
 HAND = "hand-crafted-right"
 

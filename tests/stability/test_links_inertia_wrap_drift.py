@@ -4,7 +4,7 @@ boundaries, and float32 versus float64 energy drift.  Each test's docstring stat
 import numpy as np
 import pytest
 
-from cc3dml.spec import LengthConstraintParams, PluginSpec, VolumeParams
+from cpm.model.spec import LengthConstraintParams, PluginSpec, VolumeParams
 from cpm.cells import VOLUME
 from cpm.energy import focal_point_plasticity as F
 from cpm.energy.focal_point_plasticity import get_plugin

@@ -38,7 +38,7 @@ def test_plugin_handles_both_spellings_from_one_table():
 
 
 def test_tracker_handles_answer_from_the_lattice():
-    from cc3dml.spec import PluginSpec
+    from cpm.model.spec import PluginSpec
     sim = small_sim(plugins=[volume(), contact(), PluginSpec("NeighborTracker"), PluginSpec("PixelTracker"),
                              PluginSpec("BoundaryPixelTracker")])
 
@@ -147,7 +147,7 @@ def test_writing_targets_every_mcs_never_recompiles(sampler):
 
 
 def test_polarization_vector_and_cell_orientation_handles():
-    from cc3dml.spec import CellOrientationParams, PluginSpec
+    from cpm.model.spec import CellOrientationParams, PluginSpec
     sim = small_sim(plugins=[volume(), contact(), PluginSpec("PolarizationVector"),
                              PluginSpec("CellOrientation", CellOrientationParams(lambda_=5.0))])
 

@@ -19,5 +19,5 @@ def test_fingerprint_changes_when_a_dependency_changes(monkeypatch):
                         lambda d: real(d) + ("# edited" if d == "cpm.energy.focal_point_plasticity" else ""))
     assert _fingerprint([tk]) != before
     monkeypatch.setattr(compose, "_module_source",
-                        lambda d: real(d) + ("# edited" if d == "cpm.evolution.evolve" else ""))
+                        lambda d: real(d) + ("# edited" if d == "cpm.protocell.evolve" else ""))
     assert _fingerprint([tk]) == before          # unrelated code does not invalidate the cache

@@ -1,7 +1,7 @@
 """The protocell locomotion model (Uppington et al. 2023) as a CompuCell3D project.
 
 The CC3DML (protocell.xml) holds the Potts settings and plugins; the PIF
-(protocell.piff, written by `cpm.evolution.genome` from a genome: here the right-facing
+(protocell.piff, written by `cpm.protocell.genome` from a genome: here the right-facing
 hand-crafted one, one 400x400 walled zone) the initial cells; the steppables
 (protocellSteppables.py) the per-cell constraints, the actuation, the link updates and
 the recording.  With CC3DCaller, sim_input={"cycles": T, "zone": Z} sets the run length

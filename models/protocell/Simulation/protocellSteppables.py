@@ -24,7 +24,7 @@ constructors' ``params``: e.g. ``{"cycles": 50}`` sets Steps = ((2 + 2)Â·T + 1)Â
 
 Each steppable has two implementations of the same arithmetic: the CompuCell3D one (a loop
 over cells through the documented API; what runs in CompuCell3D) and, when the engine is
-cpm, a vectorised one over cpm's cell and link arrays (``cpm.evolution.fastpath``).  They
+cpm, a vectorised one over cpm's cell and link arrays (``cpm.protocell.fastpath``).  They
 give bit-identical simulations (tests/protocell/test_protocell_physics.py); set
 ``params["vectorised"] = False`` to force the per-cell loops.
 """
@@ -34,7 +34,7 @@ from cc3d import CompuCellSetup
 import numpy as np
 
 try:                                          # cpm's vectorised helpers; absent in CompuCell3D
-    from cpm.evolution import fastpath as _fast
+    from cpm.protocell import fastpath as _fast
 except ImportError:                           # pragma: no cover - CompuCell3D
     _fast = None
 

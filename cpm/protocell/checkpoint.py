@@ -4,7 +4,7 @@ Schema 1 (the layout ``cpm evolve`` has written since it existed, now with ``sch
 a file without the field is read as that same layout)::
 
     {"schema_version": 1,
-     "config":          the run's validated config (cpm.evolution.evolve.validate),
+     "config":          the run's validated config (cpm.protocell.evolve.validate),
      "history":         [one GenerationRecord per finished generation, generation 0 first],
      "next_generation": len(history),
      "next_population": genome strings of the generation to evaluate next,

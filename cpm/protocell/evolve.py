@@ -1,6 +1,6 @@
 """``cpm evolve``: the paper's genetic algorithm over protocell morphologies, resumable.
 
-    from cpm.evolution.evolve import load_config, run
+    from cpm.protocell.evolve import load_config, run
     cfg = load_config("models/protocell/evolve.yaml", overrides={"generations": 5})
     run(cfg, "out/evo", workers=2)
 

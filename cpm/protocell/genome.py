@@ -238,7 +238,7 @@ def check_scale(scale) -> int:
 
 def morphology_extent(genome: Genome, scale: int = 1, layout: str = "cartesian", resolution: int = 1) -> int:
     """Side in pixels of the morphology's initial bounding box (inclusive boxes: +1);
-    ``resolution``: pixels per µm (cpm.evolution.resolution)."""
+    ``resolution``: pixels per µm (cpm.protocell.resolution)."""
     d = CELL_DIAMETER * resolution
     ext = d * genome.side * scale + 1
     if check_layout(layout) == "hex":
@@ -327,7 +327,7 @@ class LatticeLayout:
     genome: Genome
     scale: int
     layout: str
-    resolution: int = 1              # pixels per µm (cpm.evolution.resolution)
+    resolution: int = 1              # pixels per µm (cpm.protocell.resolution)
 
     @property
     def dims(self) -> tuple:
@@ -382,8 +382,8 @@ def build_layout(genome: GenomeLike, zone: int = DEFAULT_ZONE, scale: int = 1, l
 
 
 def pif_boxes(lay: LatticeLayout) -> list:
-    """The layout as ``cpm.io.pif.PifBox`` objects (what the PIF reader would return)."""
-    from cpm.io.pif import PifBox
+    """The layout as ``cpm.model.pif.PifBox`` objects (what the PIF reader would return)."""
+    from cpm.model.pif import PifBox
     return [PifBox(ln.cell_id, None, ln.type_name, ln.x0, ln.x1, ln.y0, ln.y1, 0, 0, line=k + 1)
             for k, ln in enumerate(lay.lines)]
 

@@ -14,7 +14,7 @@ import sys
 
 
 def add_arguments(p):
-    from cpm.commands import options as o
+    from cpm.cli import options as o
     p.add_argument("script", help="Python script to run (e.g. a CC3DCaller batch driver)")
     p.add_argument("args", nargs=argparse.REMAINDER, help="arguments passed to the script (sys.argv[1:])")
     p.add_argument("--sampler", choices=["exact", "boundary"], default="boundary",

@@ -10,7 +10,7 @@ Two formats, one box per line, ranges inclusive on both ends:
 Blank lines and comment lines (first non-blank character ``#``) are skipped.  The
 reader checks syntax only (field count, integers); checking boxes against the lattice
 and type names against the model is the caller's job (``cc3dml`` does it).  Messages
-quote at most one line of the file (truncated, ``cpm.io.excerpt``): a PIFName may point
+quote at most one line of the file (truncated, ``cpm.model.excerpt``): a PIFName may point
 at any file.
 """
 from __future__ import annotations
@@ -20,7 +20,7 @@ import re
 from dataclasses import dataclass
 from typing import Iterable, Optional, Union
 
-from cpm.io.excerpt import Excerpt, looks_binary
+from cpm.model.excerpt import Excerpt, looks_binary
 
 _INT = re.compile(r"[+-]?\d+\Z")
 

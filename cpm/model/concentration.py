@@ -8,7 +8,7 @@ record makes its reader loop forever, and a coordinate outside the lattice write
 outside the field.  Here every line must hold exactly four numbers (integer
 coordinates inside the lattice, a finite value); blank lines are skipped; every
 problem is reported with its line, quoting at most one (truncated) line of the file
-(``cpm.io.excerpt``: the file name may point anywhere).  Pure Python/numpy (the front end reads the file
+(``cpm.model.excerpt``: the file name may point anywhere).  Pure Python/numpy (the front end reads the file
 when it parses the model, so ``cpm validate`` shows the problems).
 """
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Optional
 
 import numpy as np
 
-from cpm.io.excerpt import Excerpt, looks_binary
+from cpm.model.excerpt import Excerpt, looks_binary
 
 _INT = re.compile(r"[+-]?\d+\Z")
 MAX_PROBLEMS = 20

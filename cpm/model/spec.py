@@ -153,7 +153,7 @@ class SecretionParams:
 class PIFInitializerSpec:
     path: str                                  # resolved absolute path of the PIF file
     source: Source = field(default_factory=Source)
-    boxes: list = field(default_factory=list)  # cpm.io.pif.PifBox list, already read and validated
+    boxes: list = field(default_factory=list)  # cpm.model.pif.PifBox list, already read and validated
 
 
 @dataclass

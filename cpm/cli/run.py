@@ -7,7 +7,7 @@ import time
 
 
 def add_arguments(p):
-    from cpm.commands import options as o
+    from cpm.cli import options as o
     p.add_argument("model", help="CC3DML .xml file or CompuCell3D .cc3d project")
     p.add_argument("--steps", type=o.nonnegative_int, help="number of MCS (default: the model's Steps)")
     p.add_argument("--seed", type=o.seed, help="random seed, 0 to 2**32-1 (default: the model's RandomSeed, else random)")

@@ -57,7 +57,7 @@ def _usage(args) -> str | None:
 
 
 def main(args) -> int:
-    from cpm.evolution import evolve as E
+    from cpm.protocell import evolve as E
     from cpm.tasks import StoreError
     why = _usage(args)
     if why:

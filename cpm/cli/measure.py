@@ -16,7 +16,7 @@ import time
 
 
 def add_arguments(p):
-    from cpm.commands import options as o
+    from cpm.cli import options as o
     p.add_argument("genome", nargs="?", help="genome string or named genome (see --list)")
     p.add_argument("--runs", "-K", type=o.positive_int, default=4, help="independent runs K (default 4)")
     p.add_argument("--cycles", "-T", type=o.positive_int, default=10, help="actuation cycles T per run (default 10)")
@@ -61,7 +61,7 @@ def _progress(quiet):
 
 
 def list_named(stream=None) -> int:
-    from cpm.evolution.genome import named_genomes
+    from cpm.protocell.genome import named_genomes
     stream = stream or sys.stdout
     for name, e in named_genomes().items():
         print(f"{name:20s} {e['genome']}  {e.get('description', '')}", file=stream)
@@ -70,7 +70,7 @@ def list_named(stream=None) -> int:
 
 def write_outputs(ev, out: str, genome, title: str, label: str = "") -> list:
     import numpy as np
-    from cpm.evolution import figures
+    from cpm.protocell import figures
     os.makedirs(out, exist_ok=True)
     d = ev.to_dict(full=True)
     with open(os.path.join(out, "measure.json"), "w") as f:
@@ -101,8 +101,8 @@ def write_outputs(ev, out: str, genome, title: str, label: str = "") -> list:
 def main(args) -> int:
     """The --out folder is checked before anything runs; the result goes to stdout before any file
     is written; a signal stops the workers and exits 130/143 (no partial metrics are written)."""
-    from cpm.evolution.genome import DEFAULT_ZONE, GenomeError, resolve_genome
-    from cpm.evolution.replicates import evaluate
+    from cpm.protocell.genome import DEFAULT_ZONE, GenomeError, resolve_genome
+    from cpm.protocell.replicates import evaluate
     from cpm.interrupts import RunInterrupted
     from cpm.io.outputs import prepare_run_folder
     if args.list:
@@ -162,7 +162,7 @@ def main(args) -> int:
 def stop_workers() -> None:
     """End the measurement's worker processes now (an interrupted measurement does not wait for
     the runs in flight)."""
-    from cpm.evolution import replicates
+    from cpm.protocell import replicates
     for ex in list(replicates._POOLS.values()):
         for proc in list((getattr(ex, "_processes", None) or {}).values()):
             if proc.is_alive():

@@ -1,4 +1,4 @@
-"""The ``cpm`` command.  Each subcommand lives in ``cpm/commands/<name>.py`` and exposes
+"""The ``cpm`` command.  Each subcommand lives in ``cpm/cli/<name>.py`` and exposes
 ``add_arguments(parser)`` and ``main(args) -> int``; adding a command is one file plus
 one entry in ``COMMANDS``.
 
@@ -31,10 +31,10 @@ COMMANDS = {
 
 
 def _shared_options() -> dict:
-    """Options that mean the same on every command, checked by one type (cpm/commands/options.py).
+    """Options that mean the same on every command, checked by one type (cpm/cli/options.py).
     Applied by name to each command's options declared as plain ``int`` (or untyped, for
     --cc3d-version), so no command accepts a value another one refuses."""
-    from cpm.commands import options as o
+    from cpm.cli import options as o
     return {"--steps": o.nonnegative_int, "--snapshot-every": o.nonnegative_int, "--seed": o.seed,
             "--zone": o.positive_int, "--workers": o.positive_int, "--jobs": o.positive_int,
             "--runs": o.positive_int, "--cycles": o.positive_int, "--population": o.positive_int,
@@ -59,7 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     shared = _shared_options()
     for name, help_ in COMMANDS.items():
         sp = sub.add_parser(name, help=help_, description=help_)
-        mod = importlib.import_module(f"cpm.commands.{name}")
+        mod = importlib.import_module(f"cpm.cli.{name}")
         mod.add_arguments(sp)
         sp.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="show the traceback of an unexpected error (also: cpm --debug COMMAND)")
@@ -74,9 +74,9 @@ def build_parser() -> argparse.ArgumentParser:
 def _input_errors() -> tuple:
     """Exceptions that mean "the model or an input file is wrong": their message is the report."""
     from cc3dml.errors import ModelErrors
-    from cpm.io.concentration import ConcentrationFileError
+    from cpm.model.concentration import ConcentrationFileError
     from cpm.io.outputs import OutputFolderError
-    from cpm.io.pif import PifError
+    from cpm.model.pif import PifError
     from cpm.io.trace import TraceError
     return (ModelErrors, OutputFolderError, TraceError, PifError, ConcentrationFileError)
 

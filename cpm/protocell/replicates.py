@@ -2,7 +2,7 @@
 
 The one function the evolution code needs::
 
-    from cpm.evolution import evaluate
+    from cpm.protocell import evaluate
     ev = evaluate("5350305554554405444054044", runs=4, cycles=10, seed=1)
     ev.F, ev.D_um, ev.sigma_deg, ev.vectors          # Eq. 6 fitness, D, σ, (K, 2) array
 
@@ -116,7 +116,7 @@ class RunTask:
     vectorised: bool = True
     count_violations: bool = False          # exact sampler + per-attempt record (slow): violating copies
     connectivity_check_every: int = 0
-    resolution: int = 1                     # pixels per µm (cpm.evolution.resolution); 1: the paper's
+    resolution: int = 1                     # pixels per µm (cpm.protocell.resolution); 1: the paper's
     length_constraint_float32: Optional[bool] = None   # None: as the version; True/False forces it
     tag: object = None                      # caller's label (evaluate_many)
 
@@ -264,7 +264,7 @@ def warm_up(cc3d_version: Optional[str] = None, sampler: str = "boundary") -> fl
     task = RunTask(genome="4" + "0" * 24, cycles=0, seed=1, zone=64, cc3d_version=cc3d_version, sampler=sampler)
     build_simulation(task)
     steppable_module()
-    from cpm.evolution import fastpath
+    from cpm.protocell import fastpath
     from cpm.simulation import Simulation  # noqa: F401
     fastpath._components(np.zeros(4, dtype=np.int32), 2, 2, np.zeros(1, dtype=np.uint8), 1)
     _WARM.add(key)
@@ -498,7 +498,7 @@ def evaluate(genome, runs: int = 4, cycles: int = 10, *, layout: str = "cartesia
     all cores; 1: this process).  Returns an :class:`Evaluation` (``.F``, ``.D_um``,
     ``.sigma_deg``, ``.vectors`` ...).  A genome with no cells gives zero vectors without
     simulating.  ``resolution``: pixels per µm (1: the paper's 10 px cells; 2: 20 px cells with the
-    energy parameters rescaled, see cpm.evolution.resolution; the default zone scales with it);
+    energy parameters rescaled, see cpm.protocell.resolution; the default zone scales with it);
     vectors and tracks are always in µm."""
     t0 = time.perf_counter()
     g, name = resolve_genome(genome)

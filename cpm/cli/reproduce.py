@@ -103,7 +103,7 @@ def _row_key(row: Row, version: str, T: int, K: int, seed: int, zone: int) -> st
 def summarise_row(ev, cycles: int) -> dict:
     """Metrics, bootstrap CIs, the trajectory-based variant and diagnostics of one row's Evaluation."""
     import numpy as np
-    from cpm.evolution import metrics as M
+    from cpm.protocell import metrics as M
     d = ev.to_dict(full=True)
     v = ev.vectors
     d["ci"] = {k: M.bootstrap_ci(v, k, seed=1) for k in ("D_um", "sigma_deg", "sigma_branch_deg",
@@ -141,8 +141,8 @@ def _read_json(path: str) -> dict:
 
 def _row_runs(rows, versions, T, K, seed, zone, out, fresh):
     """(cached rows {(row key, version): dict}, pending [(row, version, key, genome, seed, tasks)])."""
-    from cpm.evolution.genome import named_genomes
-    from cpm.evolution.replicates import _tasks_for
+    from cpm.protocell.genome import named_genomes
+    from cpm.protocell.replicates import _tasks_for
     names = named_genomes()
     results, pending, seen = {}, [], set()
     for row in rows:
@@ -167,7 +167,7 @@ def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
     """Run every (row, version) not cached yet; all their runs go through one task runner on one
     process pool.  Each run's result is kept in DIR/runs/ as it arrives (a killed reproduction
     loses only the runs in flight) and each row in DIR/rows/ when its last run is in."""
-    from cpm.evolution.replicates import (_collect, decode_result, default_jobs, encode_result, executor_for,
+    from cpm.protocell.replicates import (_collect, decode_result, default_jobs, encode_result, executor_for,
                                           run_task, task_key, warm_up)
     from cpm.tasks import JsonDir, Task, atomic_write, run_tasks, stderr_progress
     os.makedirs(os.path.join(out, "rows"), exist_ok=True)
@@ -219,7 +219,7 @@ def compute(rows, versions, T, K, seed, zone, jobs, out, fresh, log=print):
 def violations(versions, out, jobs, seed, fresh, cycles, runs, log=print):
     """Accepted copies with a non-zero Connectivity ΔE, counted on the exact sampler's per-attempt
     record (hand-crafted right-facing morphology, 100-px zone so the exact sampler is affordable)."""
-    from cpm.evolution.replicates import evaluate
+    from cpm.protocell.replicates import evaluate
     res = {}
     for v in versions:
         path = os.path.join(out, "rows", f"violations_v{v}_T{cycles}_K{runs}_seed{seed}.json")
@@ -461,8 +461,8 @@ def render_report(out, a: Assessment, res, seed, zone, viol, seconds) -> str:
     """DIR/report.md and DIR/figures/ from an :class:`Assessment` (and the rows' vectors for the
     figures); returns the report's path."""
     import numpy as np
-    from cpm.evolution import figures
-    from cpm.evolution.genome import named_genomes
+    from cpm.protocell import figures
+    from cpm.protocell.genome import named_genomes
     names = named_genomes()
     rows, versions, T, K, quick, qs = a.rows, a.versions, a.T, a.K, a.quick, a.quick_scale
     figdir = os.path.join(out, "figures")
