@@ -88,7 +88,7 @@ def parse(el, ctx):
             ctx.error(term, f"AdditionalTerm of field {fs.name}: {err.message}", err.hint)
             continue
         fs.additional_term = text
-    from cpm.pde.diffusion_fe import field_substeps
+    from cpm.model.diffusion import field_substeps
     if pairs and max(field_substeps(fs, 0.23) for _, fs in pairs) == 0:
         ctx.warn(el, "ReactionDiffusionSolverFE does nothing here: no field diffuses or decays, so CompuCell3D runs "
                      "0 sub-steps per MCS and applies neither secretion nor the AdditionalTerm reactions",

@@ -34,14 +34,13 @@ The solver runs in ``Simulation.run_steppers`` after each Metropolis sweep (Comp
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
-from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE
 from cpm.cells import TYPE
 from cpm.energy.focal_point_plasticity import eval_custom
+from cpm.model.diffusion import NTYPES, field_substeps, type_tables as _type_tables
+from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE
 from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
 
 OPT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
@@ -51,7 +50,6 @@ K_PERIODIC, K_VALUE, K_DERIVATIVE = 0, 1, 2
 KIND = {BC_PERIODIC: K_PERIODIC, BC_VALUE: K_VALUE, BC_DERIVATIVE: K_DERIVATIVE}
 INTERNAL, BOUNDARY = -2, -1
 MIN_X, MAX_X, MIN_Y, MAX_Y, MIN_Z, MAX_Z = range(6)
-NTYPES = 256                     # CompuCell3D's per-type tables (unsigned char types)
 STABLE_2D, STABLE_3D = np.float32(0.23), np.float32(0.14)
 
 
@@ -341,28 +339,6 @@ def bc_indicator(dims) -> np.ndarray:
 
 
 # ------------------------------------------------------------------ one field's packed parameters
-def _type_tables(fs):
-    """float32[NTYPES] diffusion and decay coefficients of a field (by type, else the constant)."""
-    f32 = np.float32
-    diff = np.full(NTYPES, f32(fs.diffusion_constant), dtype=np.float32)
-    decay = np.full(NTYPES, f32(fs.decay_constant), dtype=np.float32)
-    for t, v in fs.decay_by_type.items():
-        decay[t] = f32(v)
-    for t, v in fs.diffusion_by_type.items():
-        diff[t] = f32(v)
-    return diff, decay
-
-
-def field_substeps(fs, stable) -> int:
-    """CompuCell3D's sub-steps per MCS for one field: max(ceil(maxD / maxStableD),
-    ceil(maxDecay / (1 - FLT_MIN))) in float, negative maxima counting as 0."""
-    f32 = np.float32
-    diff, decay = _type_tables(fs)
-    max_d = max(f32(0.0), diff.max())
-    max_k = max(f32(0.0), decay.max())
-    return int(max(math.ceil(f32(max_d) / f32(stable)), math.ceil(f32(max_k) / f32(1.0))))
-
-
 class _Field:
     """A field's per-type tables with every rate divided by ``n_sub`` (its own sub-step count,
     or the one a solver imposes on all its fields: ReactionDiffusionSolverFE)."""
