@@ -15,8 +15,8 @@ relative import in the main script or in a top-level project module (``from
 imported from the project folder are dropped from ``sys.modules`` afterwards, so a
 second run (CC3DCaller in a loop) imports them afresh.
 
-:func:`run_project` is ``cpm run project.cc3d`` for projects whose script does more
-than call ``CompuCellSetup.run()``.
+``cpm run project.cc3d`` for projects whose script does more than call
+``CompuCellSetup.run()`` is cpm/cli/run.py's ``run_python_project``, built on :func:`exec_project`.
 """
 from __future__ import annotations
 
@@ -24,7 +24,6 @@ import builtins
 import os
 import os.path
 import sys
-import time
 import traceback
 import types
 from contextlib import contextmanager
@@ -140,77 +139,6 @@ def report_error(e, pg, stream=None) -> None:
     else:
         print(f"error: the project's Python script raised {type(e).__name__}", file=stream)
     print(user_traceback(e), file=stream, end="")
-
-
-# ----------------------------------------------------------------------------- cpm run
-def input_errors() -> tuple:
-    from cpm.cli import _input_errors
-    return _input_errors()
-
-
-def run_project(path, args, out) -> int:
-    """``cpm run project.cc3d`` for a project with Python: exit status.  The run folder ``out``
-    was prepared by the caller (cpm.io.outputs.prepare_run_folder)."""
-    from cc3dml.errors import ModelErrors
-    from cpm.interrupts import RunInterrupted
-    from .compat import aliases
-    from .returns import write_return_object
-
-    opts = setup.RunOptions(sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
-                            steps=args.steps, out=out, progress=not args.quiet, quiet=args.quiet,
-                            snapshot_every=args.snapshot_every or 0,
-                            png_every=getattr(args, "png_every", 0) or 0, warnings=True)
-    t0 = time.perf_counter()
-    with aliases():
-        setup.resetGlobals()
-        pg = setup.persistent_globals
-        pg.cpm_options = opts
-        pg.set_output_dir(out)
-        try:
-            exec_project(path)
-        except ModelErrors as e:
-            print(e.render(), file=sys.stderr)
-            return 1
-        except SystemExit as e:
-            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
-            if pg.run_called and pg.session is not None:
-                write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
-            return code
-        except RunInterrupted as e:
-            if pg.session is None:
-                raise                                  # nothing ran yet: cpm.cli reports it
-            from cpm.cli.run import interrupted_line
-            steps = pg.session.runner.steps if pg.session.runner is not None else "?"
-            if not args.quiet and pg.summary is not None:
-                from cpm.cli.run import print_summary
-                print_summary(pg.summary, out, time.perf_counter() - t0)
-            print(interrupted_line(e if e.result is not None else RunInterrupted(e.signum, pg.result),
-                                   steps, out, not args.quiet), file=sys.stderr)
-            return e.exit_code
-        except Exception as e:
-            if isinstance(e, input_errors()):         # ours (a broken trace or PIF file), not the script's
-                print(getattr(e, "render", lambda: str(e))(), file=sys.stderr)
-                return 1
-            report_error(e, pg)
-            if pg.run_called and pg.session is not None and pg.error is None:
-                # the simulation finished, the script failed afterwards: keep what was computed
-                pg.error = (e, "the main script after CompuCellSetup.run()")
-                setup.write_run_folder(pg, out)
-            if pg.session is not None:
-                print(f"outputs so far in {out}/", file=sys.stderr)
-            return 1
-        if not pg.run_called:
-            print(f"error: {path}: the project's Python script never called CompuCellSetup.run(), so nothing ran",
-                  file=sys.stderr)
-            return 1
-        # the script may set the return object after run() returned
-        write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
-        summary, result = pg.summary, pg.result
-    if not args.quiet and summary is not None:
-        from cpm.cli.run import print_summary
-        print_summary(summary, out, time.perf_counter() - t0)
-    from cpm.cli.run import replay_status
-    return replay_status(result)
 
 
 def run_project_in_process(path, out=None, sampler="boundary", seed=None, steps=None, cc3d_version=None,

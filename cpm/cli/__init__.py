@@ -71,7 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _input_errors() -> tuple:
+def input_errors() -> tuple:
     """Exceptions that mean "the model or an input file is wrong": their message is the report."""
     from cc3dml.errors import ModelErrors
     from cpm.model.concentration import ConcentrationFileError
@@ -105,7 +105,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"\n{name}: interrupted", file=sys.stderr)
         return 130
-    except _input_errors() as e:
+    except input_errors() as e:
         if debug:
             traceback.print_exc()
         print(_message(e), file=sys.stderr)

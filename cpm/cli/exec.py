@@ -49,7 +49,8 @@ def main(args) -> int:
         print(e.code, file=sys.stderr)
         return 1
     except Exception as e:
-        from steppables.project import input_errors, user_traceback
+        from cpm.cli import input_errors
+        from steppables.project import user_traceback
         if isinstance(e, input_errors()):      # a bad model or input file of a run the script started
             print(getattr(e, "render", lambda: f"error: {e}")(), file=sys.stderr)
             return 1

@@ -55,9 +55,8 @@ def main(args) -> int:
             return 1
         if proj.python_script and os.path.isfile(proj.python_script) \
                 and not api.script_only_runs(proj.python_script):
-            from steppables.project import run_project
             prepare_run_folder(out, args.overwrite)      # before the script runs: a folder problem is ours
-            return run_project(path, args, out)
+            return run_python_project(path, args, out)
     try:
         model = api.load_model(path, args.cc3d_version)
     except ModelErrors as e:
@@ -143,3 +142,67 @@ def print_summary(s, out, wall):
     print(f"loop {s['seconds']:.3f} s" + (f"  ({mps:.1f} MCS/s, {aps:.3g} attempts/s)" if aps else "")
           + f"  compile/load {s['compile_seconds']:.2f} s  total {wall:.2f} s")
     print(f"outputs in {out}/")
+
+
+def run_python_project(path, args, out) -> int:
+    """``cpm run project.cc3d`` for a project with Python: exit status.  The run folder ``out``
+    was prepared by the caller (cpm.io.outputs.prepare_run_folder)."""
+    from cc3dml.errors import ModelErrors
+    from cpm.cli import input_errors
+    from cpm.interrupts import RunInterrupted
+    from steppables import compucellsetup as setup
+    from steppables.compat import aliases
+    from steppables.project import exec_project, report_error
+    from steppables.returns import write_return_object
+
+    opts = setup.RunOptions(sampler=args.sampler, seed=args.seed, cc3d_version=args.cc3d_version,
+                            steps=args.steps, out=out, progress=not args.quiet, quiet=args.quiet,
+                            snapshot_every=args.snapshot_every or 0,
+                            png_every=getattr(args, "png_every", 0) or 0, warnings=True)
+    t0 = time.perf_counter()
+    with aliases():
+        setup.resetGlobals()
+        pg = setup.persistent_globals
+        pg.cpm_options = opts
+        pg.set_output_dir(out)
+        try:
+            exec_project(path)
+        except ModelErrors as e:
+            print(e.render(), file=sys.stderr)
+            return 1
+        except SystemExit as e:
+            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+            if pg.run_called and pg.session is not None:
+                write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
+            return code
+        except RunInterrupted as e:
+            if pg.session is None:
+                raise                                  # nothing ran yet: cpm.cli reports it
+            steps = pg.session.runner.steps if pg.session.runner is not None else "?"
+            if not args.quiet and pg.summary is not None:
+                print_summary(pg.summary, out, time.perf_counter() - t0)
+            print(interrupted_line(e if e.result is not None else RunInterrupted(e.signum, pg.result),
+                                   steps, out, not args.quiet), file=sys.stderr)
+            return e.exit_code
+        except Exception as e:
+            if isinstance(e, input_errors()):         # ours (a broken trace or PIF file), not the script's
+                print(getattr(e, "render", lambda: str(e))(), file=sys.stderr)
+                return 1
+            report_error(e, pg)
+            if pg.run_called and pg.session is not None and pg.error is None:
+                # the simulation finished, the script failed afterwards: keep what was computed
+                pg.error = (e, "the main script after CompuCellSetup.run()")
+                setup.write_run_folder(pg, out)
+            if pg.session is not None:
+                print(f"outputs so far in {out}/", file=sys.stderr)
+            return 1
+        if not pg.run_called:
+            print(f"error: {path}: the project's Python script never called CompuCellSetup.run(), so nothing ran",
+                  file=sys.stderr)
+            return 1
+        # the script may set the return object after run() returned
+        write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
+        summary, result = pg.summary, pg.result
+    if not args.quiet and summary is not None:
+        print_summary(summary, out, time.perf_counter() - t0)
+    return replay_status(result)
