@@ -38,7 +38,7 @@ import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterable, Optional, Sequence
+from typing import Any, Callable, Iterable, Optional
 
 __all__ = ["Task", "Tally", "StoreError", "JsonDir", "Journal", "MemoryStore", "InlineExecutor", "run_tasks",
            "default_window", "process_pool", "dask_executor", "stderr_progress", "atomic_write"]

@@ -102,7 +102,6 @@ def _row_key(row: Row, version: str, T: int, K: int, seed: int, zone: int) -> st
 
 def summarise_row(ev, cycles: int) -> dict:
     """Metrics, bootstrap CIs, the trajectory-based variant and diagnostics of one row's Evaluation."""
-    import numpy as np
     from cpm.evolution import metrics as M
     d = ev.to_dict(full=True)
     v = ev.vectors
@@ -536,7 +535,7 @@ def render_report(out, a: Assessment, res, seed, zone, viol, seconds) -> str:
     if a.fragments:
         bad = [f for f in a.fragments if f[2]]
         L.append("")
-        L.append(f"Cells found in more than one piece at the 100-MCS checks of all table runs: "
+        L.append("Cells found in more than one piece at the 100-MCS checks of all table runs: "
                  + ("none." if not bad else "; ".join(f"{lab} ({ver}): up to {n}" for lab, ver, n, _ in bad) + "."))
     L.append("")
     # figures

@@ -14,15 +14,19 @@
   generation g is evaluated with master seed ``derive_seed(derive_seed(seed, g), i)`` (run l
   of it with ``derive_seed(that, l)``), so results do not depend on the number or kind of
   workers.
-* Evaluation goes through a ``concurrent.futures.Executor``: processes (``--workers N``,
-  default all cores), ``--workers 1`` in this process, or a ``dask.distributed`` cluster
-  (``--scheduler ADDRESS``; dask is optional: ``pip install cpm[dask]``).
-* After every generation ``checkpoint.json`` is replaced atomically (temp file +
-  ``os.replace``): history of every generation (population, roles, seeds, F, D, σ, per-run
-  vectors), the next population and the generator's ``bit_generator.state``.  Finished
-  evaluations of the generation in progress are appended to ``partial.jsonl`` as they
-  arrive, so a run killed mid-generation loses only the evaluations in flight.  ``--resume
-  DIR`` continues to exactly the result of an uninterrupted run.
+* Evaluation goes through cpm's task runner (:mod:`cpm.tasks`) on a ``concurrent.futures``
+  executor: processes (``--workers N``, default all cores), ``--workers 1`` in this process,
+  or a ``dask.distributed`` cluster (``--scheduler ADDRESS``; dask is optional:
+  ``pip install cpm[dask]``).  One evaluation is one task, keyed by :func:`eval_key`.
+* After every generation ``checkpoint.json`` is replaced atomically: a typed, versioned record
+  (:mod:`cpm.evolution.checkpoint`, validated on load) with every generation's population,
+  roles, seeds and results, the next population and the generator's ``bit_generator.state``.
+  Finished evaluations of the generation in progress are journalled in ``partial.jsonl`` as
+  they arrive, so a run killed mid-generation loses only the evaluations in flight.
+  ``--resume DIR`` continues to exactly the result of an uninterrupted run.
+* One generation of :func:`run` is :func:`evaluate_generation` (carried survivors, journal,
+  runner), :func:`advance` (the GA step), :func:`save_generation` (checkpoint, journal, tables)
+  and a log line; :func:`start_run` / :func:`resume_run` make the first checkpoint or read it.
 * Outputs: ``generations.csv``, ``best.csv``, ``evolve.log``, ``fig5_fitness.png``,
   ``fig9_composition.png``, ``best_morphologies.png`` (:func:`plot` redraws them).
 """
@@ -46,7 +50,7 @@ from cpm.rng import derive_seed
 from cpm.tasks import InlineExecutor, Journal, Task, atomic_write, dask_executor, process_pool, run_tasks
 
 from . import checkpoint, ga
-from .checkpoint import Checkpoint, CheckpointError, GenerationRecord, check_result
+from .checkpoint import Checkpoint, CheckpointError, GenerationRecord, check_result  # noqa: F401 (CheckpointError: for callers)
 from .genome import (CELL_DIAMETER, CODES, STATE_OF_CODE, Genome, GenomeError, check_layout, check_scale,
                      morphology_extent)
 

@@ -34,7 +34,6 @@ import dataclasses
 import importlib.util
 import math
 import os
-import sys
 import time
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
@@ -326,12 +325,10 @@ def run_tasks(tasks: Sequence[RunTask], jobs: Optional[int] = None, executor: Op
     if not tasks:
         return []
     keyed = [Task(task_key(t) if store is not None else str(k), run_task, (t,)) for k, t in enumerate(tasks)]
-    tick = None
-    if progress:
-        def tick(t):
-            if t.done > t.cached:
-                progress(t.done, t.total)
-    got = _run(keyed, executor_for(tasks, jobs, executor), store=store, progress=tick)
+    def tick(t):
+        if t.done > t.cached:
+            progress(t.done, t.total)
+    got = _run(keyed, executor_for(tasks, jobs, executor), store=store, progress=tick if progress else None)
     return [got[t.key] for t in keyed]
 
 

@@ -1,5 +1,4 @@
 """cpm evolve: GA operators, worker independence, kill-and-resume, config errors (stub fitness: no simulation)."""
-import json
 import os
 import signal
 import subprocess
