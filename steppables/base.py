@@ -28,6 +28,7 @@ from .iterators import (AnchorFocalPointPlasticityDataList, CellBoundaryPixelLis
                         FocalPointPlasticityInternalLinkList, FocalPointPlasticityLinkList,
                         InternalFocalPointPlasticityDataList)
 from .plugins import PLUGIN_ATTRIBUTES, plugin_object
+from .sbml import GlobalSBMLFetcher, SBMLSolverHelper
 
 _IDENT_OK = __import__("re").compile(r"^\w+$")
 
@@ -112,7 +113,7 @@ def _resolve_frequency(args, kwds):
     return 1
 
 
-class SteppableBasePy(SteppablePy):
+class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: steppables/sbml/helper.py
     CC3D_FORMAT = 0
     TUPLE_FORMAT = 1
 
@@ -306,7 +307,11 @@ class SteppableBasePy(SteppablePy):
         for a in self.clonable_attribute_names:
             setattr(target_cell, a, getattr(source_cell, a))
         for k, v in source_cell.dict.items():
-            if k not in skip:
+            if k in skip:
+                continue
+            if k == "SBMLSolver":       # the cell's SBML simulators: copied with their state (CompuCell3D)
+                self.copy_sbml_simulators(from_cell=source_cell, to_cell=target_cell)
+            else:
                 target_cell.dict[k] = copy.deepcopy(v)
         # plugin data CompuCell3D copies too (PySteppables.clone_attributes)
         af = getattr(self, "adhesionFlexPlugin", None)
@@ -470,7 +475,11 @@ class SteppableBasePy(SteppablePy):
         return FieldFetcher(self._need_session("field"))
 
     raw_field = field
-    sbml = not_supported_property("sbml", "SBML models are")
+
+    @property
+    def sbml(self):
+        """The free-floating SBML models by name (``self.sbml.m['S1']``; ``self.sbml._rr_m``: the simulator)."""
+        return GlobalSBMLFetcher()
 
     @property
     def specs(self):
@@ -840,9 +849,7 @@ _NOT_SUPPORTED = {
     "initialize_tracking_plots": "attribute tracking plots", "update_tracking_plots": "attribute tracking plots",
     "update_tracking_histogram": "attribute histograms",
     "hex_2_cartesian": "hexagonal lattices", "cartesian_2_hex": "hexagonal lattices",
-    "add_sbml_to_cell": "SBML models", "add_antimony_to_cell": "SBML models",
-    "add_free_floating_sbml": "SBML models", "add_free_floating_antimony": "SBML models",
-    "timestep_sbml": "SBML models", "add_maboss_to_cell": "MaBoSS models",
+    "add_maboss_to_cell": "MaBoSS models",
     "request_movie": "movies", "get_unit_conversion_factors": "unit conversion factors",
 }
 

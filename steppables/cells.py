@@ -35,8 +35,7 @@ WRITABLE = ("type", "targetVolume", "lambdaVolume", "targetSurface", "lambdaSurf
             "lambdaMotility", "biasVecX", "biasVecY", "biasVecZ")
 # CompuCell3D CellG members this engine does not provide (yet)
 NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "lX", "lY", "lZ", "ecc", "targetClusterSurface",
-                "lambdaClusterSurface", "clusterSurface", "subtype", "pyAttrib", "sbml",
-                "maboss")
+                "lambdaClusterSurface", "clusterSurface", "subtype", "pyAttrib", "maboss")
 
 
 class NotSupportedYet(NotImplementedError, AttributeError):
@@ -228,6 +227,16 @@ class CellG:
                              f'modified, not replaced (as in CompuCell3D)')
 
     dict = property(_get_dict, _set_dict)
+
+    def _get_sbml(self):
+        from .sbml import cell_fetcher       # cell.sbml.<model>['S'] (steppables/sbml/fetchers.py)
+        return cell_fetcher(self)
+
+    def _set_sbml(self, value):
+        raise AttributeError(f'ASSIGNMENT cell.sbml = {value!r} is illegal: "sbml" can only be modified, '
+                             f'not replaced (as in CompuCell3D)')
+
+    sbml = property(_get_sbml, _set_sbml, doc="the cell's SBML models by name (CompuCell3D's cell.sbml)")
 
     @property
     def extraAttribPtr(self):

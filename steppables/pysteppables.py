@@ -4,7 +4,7 @@
 iterators (``FocalPointPlasticityDataList``, ``CellList`` ...), ``CompuCellSetup``,
 ``CompuCell``, ``np`` and the other names CompuCell3D's module exposes that project
 scripts rely on (typing names, ``contextmanager``, the ``cc3d.core.enums`` constants);
-the classes of features this engine lacks (service steppables, SBML, extra fields)
+the classes of features this engine lacks (service steppables, MaBoSS)
 raise NotImplementedError naming the feature when used.
 """
 import itertools
@@ -79,7 +79,6 @@ ServiceSteppableBasePy = not_supported_class("ServiceSteppableBasePy", "service-
 CC3DServiceSteppableBasePy = not_supported_class("CC3DServiceSteppableBasePy", "service-mode steppables")
 from .extra_fields import ExtraFieldAdapter  # noqa: E402  (extra visualisation fields)
 FieldFetcher = not_supported_class("FieldFetcher", "chemical and extra fields (self.field)")
-GlobalSBMLFetcher = not_supported_class("GlobalSBMLFetcher", "SBML models")
-SBMLSolverHelper = not_supported_class("SBMLSolverHelper", "SBML models")
+from .sbml import GlobalSBMLFetcher, SBMLSolverHelper  # noqa: E402  (SBML models, steppables/sbml/)
 MaBoSSHelper = not_supported_class("MaBoSSHelper", "MaBoSS models")
 SteeringParam = not_supported_class("SteeringParam", "the steering panel (add_steering_param works headless)")

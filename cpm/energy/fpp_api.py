@@ -218,6 +218,22 @@ class FocalPointPlasticityLink:
     def getFPPTrackerData(self, c) -> FocalPointPlasticityTrackerData:
         return self._plugin._data(self._slot, cell_id(c))
 
+    # Python-side data of the link (CompuCell3D's link.dict / link.sbml): kept by the plugin per
+    # (slot, serial), so every handle of one link sees the same dict
+    @property
+    def dict_key(self):
+        return (self._slot, self._serial)
+
+    @property
+    def dict(self) -> dict:
+        self._row()
+        return self._plugin.__dict__.setdefault("link_dicts", {}).setdefault((self._slot, self._serial), {})
+
+    @property
+    def sbml(self):
+        from steppables.sbml import LinkSBMLFetcher       # the steppable layer's SBML accessor
+        return LinkSBMLFetcher(self.dict)
+
 
 class _CellInventory:
     """One cell's links of one kind (``getCellLinkInventory(cell)``)."""

@@ -49,9 +49,7 @@ def test_helpers():
             # 24x24 lattice: the unconditional vector wraps on every axis, whatever the boundaries
             assert list(self.unconditional_invariant_distance_vector([1, 1, 0], [23, 2, 0])) == [-2.0, 1.0, 0.0]
             assert self.parameter_scan_main_output_folder() is None
-            for attr in ("sbml",):
-                with pytest.raises(NotImplementedError, match="not supported yet"):
-                    getattr(self, attr)
+            assert type(self.sbml).__name__ == "GlobalSBMLFetcher"     # SBML models: tests/steppables/test_sbml_*.py
             with pytest.raises(KeyError, match="The requested field FGF does not exist"):
                 self.field.FGF                      # the scene declares no chemical field
             assert self.field.cell_field is self.cell_field
