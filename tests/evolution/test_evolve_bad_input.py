@@ -281,3 +281,11 @@ def test_plot_of_a_folder_that_is_not_an_evolution(tmp_path, capsys, setup, need
                                            "0,1,random,4000050000000000000000000,lots,1.0,0.0,2\n")
     assert main(["evolve", "--plot", str(d)]) == 1
     one_clear_line(capsys, needle)
+
+
+def test_out_that_is_a_file_is_refused_before_running(tmp_path, capsys):
+    f = tmp_path / "afile"
+    f.write_text("mine\n")
+    assert main(["evolve", CONFIG, "--population", "4", "--generations", "1", "--out", str(f), "-q"]) == 2
+    one_clear_line(capsys, f"--out {f}: is a file, not a folder")
+    assert f.read_text() == "mine\n"
