@@ -17,6 +17,8 @@ def add_arguments(p):
     p.add_argument("--every", type=int, default=1, metavar="K", help="keep every K-th frame (default 1: all)")
     p.add_argument("--max-frames", type=int, metavar="N", help="keep at most N frames (the first ones)")
     p.add_argument("--title", help="page title (default: the model's file name)")
+    p.add_argument("--fields", metavar="NAMES", help="comma-separated chemical fields to include (default: all; "
+                                                    "'none' for none: fields are stored exactly and dominate the size)")
 
 
 def main(args) -> int:
@@ -27,7 +29,8 @@ def main(args) -> int:
         return 2
     out = args.out or os.path.join(args.run, "view.html")
     try:
-        write_html(args.run, out, every=args.every, max_frames=args.max_frames, title=args.title)
+        fields = None if args.fields is None else [f for f in args.fields.split(",") if f and f != "none"]
+        write_html(args.run, out, every=args.every, max_frames=args.max_frames, title=args.title, fields=fields)
     except FramesError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -22,8 +22,9 @@ def palettes(n_types: int) -> tuple[list, list]:
     return types, cats
 
 
-def build_html(run_dir: str, every: int = 1, max_frames: int | None = None, title: str | None = None) -> str:
-    data = encode_run(run_dir, every=every, max_frames=max_frames)
+def build_html(run_dir: str, every: int = 1, max_frames: int | None = None, title: str | None = None,
+               fields=None) -> str:
+    data = encode_run(run_dir, every=every, max_frames=max_frames, fields=fields)
     meta = data["meta"]
     n_types = max(int(k) for k in meta["type_names"]) + 1
     meta["type_colors"], meta["category_colors"] = palettes(n_types)

@@ -54,8 +54,17 @@ def default_color(columns) -> str:
     return "type"
 
 
-def encode_run(run_dir: str, every: int = 1, max_frames: int | None = None) -> dict:
+def encode_run(run_dir: str, every: int = 1, max_frames: int | None = None, fields=None) -> dict:
+    """``fields``: names of the chemical fields to include (None: all; they are exact float32
+    and dominate the page's size when the run has large ones)."""
     rf = RunFrames(run_dir)
+    if fields is not None:
+        unknown = [f for f in fields if f not in rf.field_names]
+        if unknown:
+            from cpm.io.frames import FramesError
+            raise FramesError(f"{run_dir}: no field {', '.join(unknown)} (the run has "
+                              f"{', '.join(rf.field_names) or 'no chemical fields'})")
+        rf.field_names = [f for f in rf.field_names if f in fields]
     idx = list(range(0, len(rf), max(1, int(every))))
     if max_frames is not None and len(idx) > max_frames:
         idx = idx[:max_frames]
