@@ -139,7 +139,10 @@ def _write_outputs(sim, result, out, extra=None) -> dict:
         m = sim.model
         label = m.source_file or (m.project.path if getattr(m, "project", None) is not None else None) or "model"
         mcs = result.mcs if result is not None else sim.mcs + 1
-        outputs.render_field(sim, os.path.join(out, "field.png"), title=f"{os.path.basename(label)} — MCS {mcs}")
+        title = f"{os.path.basename(label)} — MCS {mcs}"
+        from cpm.viewer.render import role_picture       # cells with a role (cell.dict): coloured by it
+        if not role_picture(sim, os.path.join(out, "field.png"), title=title):
+            outputs.render_field(sim, os.path.join(out, "field.png"), title=title)
     return summary
 
 

@@ -52,6 +52,8 @@ class Colorer:
     """Colour lookup for one colouring over a whole run (global ranges and categories)."""
 
     def __init__(self, rf, color: str, frames=None):
+        """``rf``: a RunFrames (or anything with ``type_names``, id -> name); ``frames``: the
+        frames the ranges and categories are taken over (default: all of ``rf``)."""
         from cpm.io.outputs import type_colors
         self.color = color
         self.n_types = max(rf.type_names) + 1
@@ -154,3 +156,42 @@ def render(frame, colorer: Colorer, axis="z", k=None, scale=None, borders=True, 
         e[:, scale - 1::scale] |= np.repeat(up, scale, axis=0)
         big[e] = 0
     return np.ascontiguousarray(np.transpose(big, (1, 0, 2))[::-1])   # rows = v from the top
+
+
+def role_picture(sim, path, title=None) -> bool:
+    """The run's ``field.png`` coloured by the first categorical entry of the cells' dicts (the
+    protocell role, ``Phenotype``) when the run has one, with a legend; False (nothing written)
+    when it has none, so the caller draws the usual picture by type."""
+    from types import SimpleNamespace
+    from cpm.io.frames import Frame, cell_dicts_of, cell_table, dict_columns
+    dicts = cell_dicts_of(sim)
+    if not dicts:
+        return False
+    ids, types, vol, surf, com = cell_table(sim)
+    cols = dict_columns(ids, dicts)
+    cat = next((k for k, (kind, _) in cols.items() if kind == "cat"), None)
+    if cat is None:
+        return False
+    grid = np.asarray(sim.lattice.grid)
+    frame = Frame(int(sim.mcs), grid, {}, {"id": ids, "type": types, "volume": vol, "surface": surf, "com": com},
+                  cols)
+    colorer = Colorer(SimpleNamespace(type_names=sim.type_names), cat, [frame])
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    nx, ny = grid.shape[:2]
+    img = render(frame, colorer, axis="z", k=0, scale=max(1, min(8, 800 // max(nx, ny))))
+    fig, ax = plt.subplots(figsize=(6.4, 6.4 * ny / max(nx, 1) + 0.4), dpi=130)
+    ax.imshow(img, extent=(0, nx, 0, ny), interpolation="nearest")
+    ax.set_xlabel("x (pixels)")
+    ax.set_ylabel("y (pixels)")
+    if title:
+        ax.set_title(title)
+    handles = [matplotlib.patches.Patch(facecolor=c / 255, edgecolor="k", label=f"{cat} {name}")
+               for name, c in colorer.legend()]
+    handles.append(matplotlib.patches.Patch(facecolor=MISSING / 255, edgecolor="k", label=f"no {cat}"))
+    ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return True

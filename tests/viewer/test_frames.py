@@ -79,7 +79,7 @@ def test_scalar_cell_dict_entries_become_columns(tmp_path):
         class Roles(SteppableBasePy):
             def step(self, mcs):
                 for cell in self.cell_list:
-                    cell.dict["role"] = "left" if cell.xCOM < 12 else "right"
+                    cell.dict["role"] = "left" if cell.xCOM < 9 else "mid" if cell.xCOM < 15 else "right"
                     cell.dict["score"] = cell.id * 0.5
                     cell.dict["big"] = cell.volume > 16
                     cell.dict["history"] = [mcs]          # not a scalar: not recorded
@@ -101,7 +101,13 @@ def test_scalar_cell_dict_entries_become_columns(tmp_path):
     ids = fr.cells["id"]
     kind, role = fr.columns["role"]
     assert kind == "cat"
-    np.testing.assert_array_equal(role, np.where(fr.cells["com"][:, 0] < 12, "left", "right"))
+    x = fr.cells["com"][:, 0]
+    np.testing.assert_array_equal(role, np.where(x < 9, "left", np.where(x < 15, "mid", "right")))
+    # the run's picture is coloured by the role (tab10's third colour, green, for "right": the
+    # two types alone would draw only the first two)
+    import matplotlib.image
+    png = (matplotlib.image.imread(str(tmp_path / "run" / "field.png"))[..., :3] * 255).round().astype(int)
+    assert (np.abs(png - [44, 160, 44]).sum(axis=2) == 0).sum() > 100
     assert fr.columns["score"][0] == "num"
     np.testing.assert_array_equal(fr.columns["score"][1], ids * 0.5)
     np.testing.assert_array_equal(fr.columns["big"][1], (fr.cells["volume"] > 16).astype(float))
