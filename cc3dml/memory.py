@@ -260,6 +260,15 @@ def _dims_text(dims) -> str:
     return "x".join(str(d) for d in dims)
 
 
+def _hint(est: MemoryEstimate) -> str:
+    hint = "use a smaller lattice (Dimensions), or run on a machine with more free memory"
+    top = max(est.transients.items(), key=lambda kv: kv[1], default=("", 0))[0]
+    if top == "writing cells.csv":
+        hint += ('; most of it is counting surfaces for cells.csv: <Plugin Name="SurfaceTracker"/> keeps '
+                 "them tracked instead")
+    return hint
+
+
 def check_model(model, diag: Any) -> Optional[MemoryEstimate]:
     """At load: an error when even the exact sampler (the smaller state) needs more memory than
     is available, a warning when only the default boundary sampler does.  Returns the estimate."""
@@ -274,7 +283,7 @@ def check_model(model, diag: Any) -> Optional[MemoryEstimate]:
                       f"the model needs about {human(exact)} of memory even with --sampler exact "
                       f"(lattice {_dims_text(est.dims)}: {est.parts('exact')}; with the default boundary "
                       f"sampler {human(boundary)}), more than the {human(avail)} available on this machine",
-                      "use a smaller lattice (Dimensions), or run on a machine with more free memory")
+                      _hint(est))
     elif boundary > avail:
         diag.warn_at(f, line, xpath,
                      f"with the default boundary sampler the model needs about {human(boundary)} of memory "
@@ -294,8 +303,7 @@ def require(model, sampler: str) -> None:
     from .errors import ModelError, ModelErrors
     f, line, xpath = _where(model)
     hint = ("run it with --sampler exact (about " + human(est.total("exact")) + ")"
-            if sampler == "boundary" and est.total("exact") <= avail else
-            "use a smaller lattice (Dimensions), or run on a machine with more free memory")
+            if sampler == "boundary" and est.total("exact") <= avail else _hint(est))
     raise ModelErrors([ModelError(f, line, xpath,
                                   f"the {sampler} sampler needs about {human(need)} of memory for this model "
                                   f"(lattice {_dims_text(est.dims)}: {est.parts(sampler)}), more than the "
