@@ -45,8 +45,8 @@ def run_steppables(sim, steppables, steps=None, out=None, return_globals=False):
     runner = Runner(sim, ordered, steps=steps)
     session.runner = runner
     runner.steer_callbacks.append(session.steering)
-    from cpm import api
-    pg.result = api.run(sim, out=out, runner=runner)
+    from cpm import runs
+    pg.result = runs.run(sim, out=out, runner=runner)
     return (pg.result, pg) if return_globals else pg.result
 
 

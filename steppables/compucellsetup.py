@@ -281,7 +281,7 @@ def _load_model(pg, opts):
 
 def run():
     """Set the simulation up and run it (CompuCell3D's ``CompuCellSetup.run``)."""
-    from cpm import api
+    from cpm import runs
     from cpm.run import Runner
     from .session import Session
 
@@ -300,7 +300,7 @@ def run():
     if out:                                # before anything is computed (cpm.io.outputs)
         from cpm.io.outputs import check_writable_folder
         check_writable_folder(out)
-    sim = api.simulation(model, sampler=opts.sampler, seed=opts.seed, cc3d_version=opts.cc3d_version,
+    sim = runs.simulation(model, sampler=opts.sampler, seed=opts.seed, cc3d_version=opts.cc3d_version,
                          output_dir=out or pg.output_dir)
     session = Session(sim)
     pg.session = session
@@ -324,8 +324,8 @@ def run():
         if pg.user_stop_simulation_flag:
             runner.stop_simulation()
         runner.steer_callbacks.append(session.steering)
-        progress = api.ProgressBar() if opts.progress and not opts.quiet else None
-        pg.result = api.run(sim, out=out, progress=progress, snapshot_every=opts.snapshot_every, runner=runner,
+        progress = runs.ProgressBar() if opts.progress and not opts.quiet else None
+        pg.result = runs.run(sim, out=out, progress=progress, snapshot_every=opts.snapshot_every, runner=runner,
                             png_every=opts.png_every)
     except KeyboardInterrupt as e:         # SIGINT/SIGTERM (cpm.interrupts): keep the run folder
         from cpm.interrupts import RunInterrupted
@@ -362,7 +362,7 @@ def error_fields(pg) -> dict:
 
 def write_run_folder(pg, out, wall=None):
     """summary.json (with the error, if any), cells.csv, field.png and return_object.json."""
-    from cpm import api
+    from cpm import runs
     from .returns import write_return_object
     session = pg.session
     extra = {"steppables": [type(s).__name__ for s in pg.steppable_registry.ordered()]}
@@ -371,6 +371,6 @@ def write_run_folder(pg, out, wall=None):
     extra.update(error_fields(pg))
     if pg.interrupted is not None:
         extra.update({"interrupted": True, "signal": pg.interrupted.name})
-    pg.summary = api.write_outputs(session.sim, pg.result, out, extra)
+    pg.summary = runs.write_outputs(session.sim, pg.result, out, extra)
     write_return_object(pg.return_object, os.path.join(out, "return_object.json"))
     return pg.summary

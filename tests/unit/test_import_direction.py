@@ -27,6 +27,14 @@ MAY_IMPORT = {
 # modules of the pure-Python model layer may import only these outside the project
 MODEL_THIRD_PARTY = {"numpy", "yaml"}
 
+# Imports against the direction that are known and scheduled, each with its reason.  The list
+# may only shrink: a new entry needs a reason here, and an entry that no longer occurs fails
+# the test (delete it).  CompuCell3D's plugin facades still sitting in cpm/energy/*_api.py move
+# to steppables/ with the one-descriptor-per-plugin registry (issue 12 item 2).
+KNOWN_DEBT = {
+    "cpm/energy/fpp_api.py -> steppables.sbml": "FPP link.sbml: the link facade lives in the engine for now",
+}
+
 
 def layer_of(module: str) -> str | None:
     """The layer of a dotted module of the project (None: not a project module)."""
@@ -84,7 +92,7 @@ def project_files():
 
 
 def test_every_import_follows_the_layer_direction():
-    wrong = set()
+    wrong, debt_seen = set(), set()
     for f in project_files():
         src_layer = layer_of(module_name(f))
         for line, target in imports(f):
@@ -95,8 +103,13 @@ def test_every_import_follows_the_layer_direction():
                     wrong.add(f"{f.relative_to(ROOT)}:{line}: the model layer imports {target}")
                 continue
             if dst_layer not in MAY_IMPORT[src_layer]:
+                key = f"{f.relative_to(ROOT)} -> {target}"
+                if key in KNOWN_DEBT:
+                    debt_seen.add(key)
+                    continue
                 wrong.add(f"{f.relative_to(ROOT)}:{line}: {src_layer} imports {target} ({dst_layer})")
     assert not wrong, "imports against the layer direction (docs/architecture.md):\n" + "\n".join(sorted(wrong))
+    assert debt_seen == set(KNOWN_DEBT), f"KNOWN_DEBT entries that no longer occur: {set(KNOWN_DEBT) - debt_seen}"
 
 
 def _stdlib(top: str) -> bool:
@@ -106,7 +119,7 @@ def _stdlib(top: str) -> bool:
 
 def test_the_layer_table_knows_every_package_folder():
     # a new subpackage must be placed in a layer on purpose: the default (engine) is checked here
-    engine_dirs = {"energy", "kernels", "pde", "trackers", "io"}
+    engine_dirs = {"energy", "kernels", "pde", "trackers", "io", "viewer"}
     for d in sorted(p for p in (ROOT / "cpm").iterdir() if (p / "__init__.py").is_file()):
         assert d.name in engine_dirs | {"model", "cli", "protocell"}, \
             f"cpm/{d.name}/ is not placed in a layer: add it to tests/unit/test_import_direction.py"
