@@ -8,6 +8,10 @@ import time
 
 import numpy as np
 
+# Benchmarks time the kernel specialised to their terms, never the generic first-run kernel
+# (cpm/kernels/generic.py); CPM_KERNEL=generic measures that one instead.
+os.environ.setdefault("CPM_KERNEL", "specialised")
+
 
 def peer_scene_xml(L: int, steps: int, seed: int = 1) -> str:
     """The standard peer scene (docs/reference-numbers.md): L×L periodic, 10×10 cells filling the

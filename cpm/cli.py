@@ -24,6 +24,7 @@ COMMANDS = {
     "measure": "Measure a protocell morphology: K runs of T actuation cycles, the paper's D, sigma and F",
     "reproduce": "Reproduce the protocell paper's table (ours beside the paper's, 4.2.4 and 4.8 semantics)",
     "evolve": "Evolve protocell morphologies with the paper's genetic algorithm (resumable; processes or a dask cluster)",
+    "warmup": "Compile the generic kernels once per machine, so new models start at once (fresh install, CI)",
     "view": "Write a self-contained HTML player of a run's frames (cpm run --snapshot-every N)",
     "movie": "Write a movie (.mp4 or .gif) of a run's frames",
     "export": "Export a run's frames (--vtk: .vti files and a .pvd time series for ParaView)",

@@ -43,6 +43,8 @@ class Simulation:
         LengthConstraint's float32 / double arithmetic (everything else of the version kept)."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; choose one of {', '.join(SAMPLERS)}")
+        from cc3dml.memory import require as require_memory
+        require_memory(model, sampler)       # ModelErrors with the estimate, before allocating
         self.model = model
         self.sampler = sampler
         self.output_dir = output_dir
@@ -156,7 +158,8 @@ class Simulation:
         if "inertia" in trackers:
             trackers.add("com")
         self.trackers = frozenset(trackers)
-        self.K = load_kernels(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
+        self.TP = tuple(tk.params for tk in self.term_kernels)
+        self._choose_kernels()
         self.TP = tuple(tk.params for tk in self.term_kernels)
         self.term_out = np.zeros(max(len(self.term_kernels), 1), dtype=np.float64)
         # boundary sampler: the set of active (site, neighbour) pairs.  Empty is exact for an
@@ -168,6 +171,58 @@ class Simulation:
                      np.zeros(n, dtype=idx_t), np.zeros(1, dtype=np.int64))
         self.setup_seconds = time.perf_counter() - t0
         self.compile_seconds = 0.0
+        self._warm = False
+
+    def _choose_kernels(self):
+        """``self.K``: the specialised kernel module for exactly these terms, or the generic one
+        (cpm/kernels/generic.py), by ``$CPM_KERNEL``:
+
+        - ``specialised``: always the specialised module (compiled here if not cached);
+        - ``generic``: the generic module whenever it can run these terms (tests use it: one
+          compile per sampler for the whole suite);
+        - ``auto`` (default): the specialised module if some process has compiled it; else the
+          generic one if that is compiled, while a background process compiles the specialised
+          one for the next run; else the specialised one here (a first run on a fresh machine),
+          while a background process compiles the generic one for the next new term set.
+
+        ``self.kernel_kind`` says which; ``self.generic_reason`` why the generic kernel cannot
+        run these terms ("" when it can)."""
+        from cpm.kernels import compose, generic
+        mode = os.environ.get("CPM_KERNEL", "auto")
+        if mode not in ("auto", "generic", "specialised"):
+            raise ValueError(f"CPM_KERNEL={mode!r}: expected auto, generic or specialised")
+        plan, self.generic_reason = generic.pack_plan(self.term_kernels, self.trackers)
+        self._background = None
+        use_generic = False
+        if plan is not None and mode == "generic":
+            use_generic = True
+        elif plan is not None and mode == "auto":
+            digest, _ = compose.kernel_digest(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
+            if not compose.is_compiled(digest):
+                gdigest, _ = compose.generic_digest(self.sampler, self.rng_kind)
+                use_generic = compose.is_compiled(gdigest)
+                self._background = "specialised" if use_generic else "generic"
+        if use_generic:
+            self.K = generic.GenericKernels(compose.load_generic(self.sampler, self.rng_kind), plan)
+            self.kernel_kind = "generic"
+        else:
+            self.K = load_kernels(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
+            self.kernel_kind = "specialised"
+
+    def _compile_in_background(self):
+        """After this run's kernels are ready: compile the other kind for the next run (auto mode)."""
+        from cpm.kernels import compose, warm
+        kind, self._background = self._background, None
+        args = (self.S, self.TP, self.A, self.rng_state, self.term_out)
+        if kind == "specialised":
+            digest, src = compose.kernel_digest(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
+            warm.spawn(digest, compose.write_source(digest, src), self.sampler, *args)
+        elif kind == "generic":
+            from cpm.kernels import generic
+            digest, src = compose.generic_digest(self.sampler, self.rng_kind)
+            plan, _ = generic.pack_plan(self.term_kernels, self.trackers)
+            warm.spawn(digest, compose.write_source(digest, src), self.sampler, self.S,
+                       generic.pack(plan, self.TP), self.A, self.rng_state, self.term_out)
 
     @property
     def S(self):
@@ -202,21 +257,32 @@ class Simulation:
         from cpm.kernels.compose import check_params_layout
         check_params_layout(self.term_kernels)
         self.TP = tuple(tk.params for tk in self.term_kernels)
+        if self.kernel_kind == "generic":           # a term may have switched variant (steering)
+            from cpm.kernels import generic
+            plan, self.generic_reason = generic.pack_plan(self.term_kernels, self.trackers)
+            if plan is not None:
+                self.K.replan(plan)
+            else:                                     # no slot for the new variant: specialise
+                self.K = load_kernels(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
+                self.kernel_kind = "specialised"
+                if self._warm:
+                    self._warm = False
+                    self.warm_up()
 
     def warm_up(self):
-        """Compile (or load from the on-disk cache) every kernel the run will call."""
+        """Compile (or load from the on-disk cache) every kernel entry point the run loop and the
+        write path will call (``set_pixels``, ``sweep_*``, ``sweeps_*``), so that no later call
+        compiles lazily; the time goes to ``compile_seconds``, never to the sweep time.  In auto
+        mode it then starts the background compile ``_choose_kernels`` planned."""
+        from cpm.kernels import compose
+        from cpm.kernels.warm import compile_entry_points
         t0 = time.perf_counter()
-        S = self.S
-        self.K.set_pixels(np.zeros(0, dtype=np.int64), 0, S, self.TP)
-        stats = np.zeros(4, dtype=np.int64)
-        if self.sampler == "exact":
-            state = self.rng_state.copy()
-            self.K.sweep_exact(0, 0, S, self.TP, self.A, state, self.term_out,
-                               np.zeros((0, 10 + len(self.term_out))), stats)
-        else:
-            state = self.rng_state.copy()
-            self.K.sweep_boundary(0, S, self.TP, self.A, state, self.term_out, stats)
+        compile_entry_points(self.K, self.sampler, self.S, self.TP, self.A, self.rng_state, self.term_out)
+        compose.mark_compiled(self.K.DIGEST)
+        self._warm = True
         self.compile_seconds += time.perf_counter() - t0
+        if self._background:
+            self._compile_in_background()
 
     # ------------------------------------------------------------------ writes
     def create_cell(self, type_id: int, cell_id: Optional[int] = None, cluster_id: Optional[int] = None) -> int:

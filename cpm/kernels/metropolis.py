@@ -9,7 +9,8 @@ generates for one set of declared terms, which defines:
   the source pixel, CompuCell3D's flip neighbour: only terms declared with ``source`` read it);
 - ``constraint_energy(idx, new, old, S, TP)`` → 0.0, or the non-zero value of a hard
   constraint (ConnectivityGlobal) that vetoes a copy that would otherwise be accepted;
-  ``HAS_CONSTRAINT`` says whether any is declared;
+  ``has_constraint(TP)`` says whether any is declared (a constant in a specialised
+  kernel, a runtime flag in the generic one: cpm/kernels/generic.py);
 - ``set_pixel(idx, new, S, TP)`` → the single write path: field, trackers that are
   compiled in, boundary set, term hooks, cell death;
 - ``rng_integer(state, a, b)``, ``rng_ratio(state)`` (and ``rng_geometric_lq(state, p, log1p(-p))``) → the
@@ -36,7 +37,7 @@ Acceptance tuple A: (acc float64[5] = T_global, offset, k_boltzmann, acceptance 
 temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
-# delta_energy, constraint_energy, HAS_CONSTRAINT, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric_lq, log1p,
+# delta_energy, constraint_energy, has_constraint, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric_lq, log1p,
 # neighbor_index, interior, exp, inf, TYPE, FLUCT
 
 
@@ -178,7 +179,7 @@ def _sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
         if not ok:
             ok = rng_ratio(rng) < P
         ce = 0.0
-        if HAS_CONSTRAINT and (ok or cap > 0):
+        if has_constraint(TP) and (ok or cap > 0):
             ce = constraint_energy(tgt, new, old, S, TP)
             if ce != 0.0:
                 ok = False
@@ -254,7 +255,7 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
         ok = P >= 1.0
         if not ok:
             ok = rng_ratio(rng) < P
-        if HAS_CONSTRAINT and ok:
+        if has_constraint(TP) and ok:
             ok = constraint_energy(tgt, new, old, S, TP) == 0.0
         if ok:
             set_pixel_at(tgt, tx, ty, tz, new, S, TP)

@@ -151,7 +151,7 @@ def test_steppable_handles_extra_attrib_ptr_and_clone():
     assert seen["clone"] == seen["step"] == [1.5, 2.5, 3.5]
 
 
-def test_scenes_without_these_plugins_do_not_compile_them():
+def test_scenes_without_these_plugins_do_not_compile_them(specialised_kernels):
     """DESIGN property 2: the kernel of a scene that does not declare them has none of their code."""
     from pathlib import Path
     from tests.helpers import contact, volume

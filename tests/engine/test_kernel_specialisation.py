@@ -5,10 +5,13 @@ only in their values (target volume, lambda) share one kernel module."""
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from cpm.cells import SURFACE
 from cpm.simulation import Simulation
 from tests.helpers import contact, fill_random_cells, make_model, surface, volume
+
+pytestmark = pytest.mark.usefixtures("specialised_kernels")   # what a specialised module holds
 
 
 def kernel_text(sim) -> str:

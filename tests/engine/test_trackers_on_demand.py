@@ -93,7 +93,7 @@ def test_on_demand_queries_equal_brute_force(geom):
                 assert (c, a) in table[n]
 
 
-def test_declaring_trackers_adds_nothing_to_the_kernel():
+def test_declaring_trackers_adds_nothing_to_the_kernel(specialised_kernels):
     from cc3dml.spec import PluginSpec
     base = make_model((12, 12, 1), plugins=[volume()])
     with_trackers = make_model((12, 12, 1), plugins=[volume(), PluginSpec("NeighborTracker"),

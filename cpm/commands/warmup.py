@@ -1,0 +1,78 @@
+"""``cpm warmup``: compile the generic kernels once per machine (numba's disk cache).
+
+The generic kernel (cpm/kernels/generic.py) serves every model whose terms it covers, so
+after a warm-up any new model starts simulating within seconds instead of compiling a kernel
+for its term set (10-60 s); that model's specialised kernel (full speed) is then compiled in
+the background and used from its next run on.  One generic module per sampler and random
+stream: boundary (xoshiro), exact with MersenneTwister (CompuCell3D >= 4.3), exact with
+Knuth's generator (Legacy / older versions).  Each takes about a minute of one core to
+compile; a second warm-up only loads them (under a second each).
+
+Run it on a fresh install, in CI before the tests, and after upgrading cpm or numba (or
+editing an energy term: the kernel cache key covers the term sources).
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+_MODEL = """<CompuCell3D>
+ <Potts><Dimensions x="8" y="8" z="1"/><Steps>1</Steps><Temperature>10</Temperature>
+  <RandomNumberGenerator>{rng}</RandomNumberGenerator></Potts>
+ <Plugin Name="CellType"><CellType TypeId="0" TypeName="Medium"/><CellType TypeId="1" TypeName="A"/></Plugin>
+ <Plugin Name="Volume"><TargetVolume>4</TargetVolume><LambdaVolume>1</LambdaVolume></Plugin>
+</CompuCell3D>"""
+
+KERNELS = (  # (sampler, random stream, CC3DML generator name, label)
+    ("boundary", "fast", "MersenneTwister", "boundary sampler (xoshiro256**)"),
+    ("exact", "mt", "MersenneTwister", "exact sampler, MersenneTwister (CompuCell3D >= 4.3)"),
+    ("exact", "knuth", "Legacy", "exact sampler, Knuth's generator (Legacy, CompuCell3D < 4.3)"),
+)
+
+
+def add_arguments(p):
+    p.add_argument("--sampler", choices=("boundary", "exact"), action="append",
+                   help="warm only this sampler's kernels (repeatable; default: all)")
+
+
+def warm_one(sampler: str, rng_name: str):
+    """Compile (or load) the generic kernel for one (sampler, stream); returns (rng kind, seconds,
+    was it compiled before)."""
+    import os
+    from cc3dml.parse import parse_xml_string
+    from cpm.kernels import compose
+    from cpm.kernels.warm import compile_entry_points
+    from cpm.simulation import Simulation
+    old = os.environ.get("CPM_KERNEL")
+    os.environ["CPM_KERNEL"] = "generic"
+    try:
+        sim = Simulation(parse_xml_string(_MODEL.format(rng=rng_name)), sampler=sampler, seed=1)
+    finally:
+        if old is None:
+            os.environ.pop("CPM_KERNEL", None)
+        else:
+            os.environ["CPM_KERNEL"] = old
+    if sim.kernel_kind != "generic":                 # pragma: no cover (Volume always has a slot)
+        raise RuntimeError(f"the generic kernel cannot run the warm-up model: {sim.generic_reason}")
+    before = compose.is_compiled(sim.K.DIGEST)
+    t0 = time.perf_counter()
+    compile_entry_points(sim.K, sampler, sim.S, sim.TP, sim.A, sim.rng_state, sim.term_out, full=True)
+    compose.mark_compiled(sim.K.DIGEST)
+    return sim.rng_kind, time.perf_counter() - t0, before
+
+
+def main(args) -> int:
+    todo = [k for k in KERNELS if not args.sampler or k[0] in args.sampler]
+    out = sys.stderr
+    t_all = time.perf_counter()
+    for i, (sampler, rng, rng_name, label) in enumerate(todo):
+        bar = "#" * i + "." * (len(todo) - i)
+        out.write(f"[{bar}] {i + 1}/{len(todo)} {label}: compiling or loading ...\n")
+        out.flush()
+        kind, secs, before = warm_one(sampler, rng_name)
+        if kind != rng:                              # pragma: no cover (versions.rng_kind changed)
+            raise RuntimeError(f"warm-up model for {label} got random stream {kind}")
+        out.write(f"    {'loaded (already compiled)' if before else 'compiled'} in {secs:.1f} s\n")
+    print(f"[{'#' * len(todo)}] {len(todo)} generic kernel(s) ready in {time.perf_counter() - t_all:.1f} s; "
+          f"new models now start on them at once")
+    return 0

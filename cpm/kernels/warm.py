@@ -1,0 +1,94 @@
+"""Compile a kernel module's entry points into numba's disk cache, in this process or in a
+background one.
+
+``compile_entry_points`` makes every call the run loop and the write path will make, with
+zero work (0 attempts, 0 MCS, no pixels), so no later call compiles or loads code lazily.
+``spawn`` starts ``python -m cpm.kernels.warm <args.pkl>`` detached: it imports the module
+file, compiles the same entry points from a pickled copy of the arguments, and writes the
+``compiled`` marker (``compose.mark_compiled``) that makes the next run choose that module.
+"""
+from __future__ import annotations
+
+import os
+import pickle
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def compile_entry_points(K, sampler: str, S, TP, A, rng_state, term_out, full: bool = False) -> None:
+    """Compile (or load) ``K``'s entry points for these argument types.  ``full`` also compiles
+    ``evaluate``, ``constraint_value`` and ``rebuild_boundary`` (Python-side queries)."""
+    import numba
+    K.set_pixels(np.zeros(0, dtype=np.int64), np.int32(0), S, TP)
+    stats = np.zeros(4, dtype=np.int64)
+    state = rng_state.copy()
+    if sampler == "exact":
+        trace = np.zeros((0, 10), dtype=np.float64)
+        K.sweep_exact(0, 0, S, TP, A, state, term_out, trace, stats)
+        K.sweeps_exact(0, 0, 0, S, TP, A, state, term_out, trace, stats)
+    else:
+        K.sweep_boundary(0, S, TP, A, state, term_out, stats)
+        K.sweeps_boundary(0, 0, 0, S, TP, A, state, term_out, stats)
+    if full:
+        mod = getattr(K, "module", K)
+        tp = K.packed(TP) if hasattr(K, "packed") else TP
+        ty = numba.typeof
+        i8, i4 = numba.int64, numba.int32
+        mod.evaluate.compile((i8, i8, i4, i4, ty(S), ty(tp), ty(A), ty(term_out)))
+        mod.constraint_value.compile((i8, i4, i4, ty(S), ty(tp)))
+        if sampler == "boundary":
+            mod.rebuild_boundary.compile((ty(S),))
+
+
+def spawn(digest: str, module_path: Path, sampler: str, S, TP, A, rng_state, term_out) -> bool:
+    """Compile module ``digest`` in a detached low-priority process (at most one per digest
+    at a time: a lock file).  Returns False when one is already running."""
+    from cpm.kernels.compose import _cache_dir
+    d = _cache_dir()
+    lock = d / f"k_{digest}.compiling"
+    try:
+        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        import time
+        if time.time() - lock.stat().st_mtime < 1800:      # a compile older than 30 min died
+            return False
+        lock.unlink(missing_ok=True)
+        return spawn(digest, module_path, sampler, S, TP, A, rng_state, term_out)
+    os.close(fd)
+    args = d / f"k_{digest}.args.pkl"
+    tmp = args.with_suffix(f".{os.getpid()}.tmp")
+    with open(tmp, "wb") as f:
+        pickle.dump((digest, str(module_path), sampler, S, TP, A, rng_state, term_out), f)
+    os.replace(tmp, args)
+    root = str(Path(__file__).resolve().parents[2])            # the folder holding the cpm package
+    env = dict(os.environ, CPM_KERNEL="specialised",
+               PYTHONPATH=os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH")) if p))
+    subprocess.Popen([sys.executable, "-m", "cpm.kernels.warm", str(args)], env=env, start_new_session=True,
+                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return True
+
+
+def main(argv=None) -> int:
+    from cpm.kernels import compose
+    path = Path((argv or sys.argv[1:])[0])
+    try:
+        os.nice(10)
+    except OSError:
+        pass
+    try:
+        with open(path, "rb") as f:
+            digest, module_path, sampler, S, TP, A, rng_state, term_out = pickle.load(f)
+        mod = compose.import_path(digest, module_path)
+        compile_entry_points(mod, sampler, S, TP, A, rng_state, term_out)
+        compose.mark_compiled(digest)
+    finally:
+        path.unlink(missing_ok=True)
+        (compose._cache_dir() / f"k_{path.name.split('.')[0][2:]}.compiling").unlink(missing_ok=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,106 @@
+"""The generic kernel (cpm/kernels/generic.py) gives the same chain as the kernel specialised
+to a model's terms: the same accepted copies, field and cell table, bit for bit, after N MCS,
+for 2D and 3D scenes, both samplers, hard constraints, FPP links, a source-dependent term;
+and the policy that chooses between them (CPM_KERNEL)."""
+import numpy as np
+import pytest
+
+from cpm.kernels import compose, generic
+from cpm.simulation import Simulation
+from tests.conftest import CONFORMANCE, ROOT
+from tests.helpers import contact, make_model, volume
+
+SCENES = [
+    # (model, sampler, seed, MCS): cellsort; the protocell model (FPP + LengthConstraint +
+    # Connectivity + per-cell Volume/Surface); chemotaxis (source pixel); 3D LengthConstraint +
+    # ConnectivityGlobal (a hard constraint); exact and boundary samplers
+    ("models/cellsort/cellsort.xml", "boundary", 11, 30),
+    ("models/cellsort/cellsort.xml", "exact", 11, 5),
+    ("models/protocell/protocell.cc3d", "exact", 3, 3),
+    ("@chemotaxis_by_cell_id_test_run/chemotaxis_by_cell_id.cc3d", "boundary", 5, 20),
+    ("@elongationTest3D_test_run/elongationTest3D.cc3d", "exact", 5, 3),
+]
+
+
+def _path(p):
+    if p.startswith("@"):
+        d = CONFORMANCE / p[1:]
+        if not d.exists():
+            pytest.skip(f"conformance scene not found at {d}")
+        return str(d)
+    return str(ROOT / p)
+
+
+def _run(path, sampler, seed, mcs, kind, monkeypatch):
+    from cpm import api
+    monkeypatch.setenv("CPM_KERNEL", kind)
+    sim = api.simulation(path, sampler=sampler, seed=seed)
+    assert sim.kernel_kind == kind, sim.generic_reason
+    api.run(sim, steps=mcs)
+    n = sim.cells.next_id
+    return sim, (sim.stats.accepted, sim.lattice.field.copy(), sim.cells.ci[:n].copy(), sim.cells.cf[:n].copy(),
+                 sim.cells.cp[:n].copy())
+
+
+@pytest.mark.parametrize("model,sampler,seed,mcs", SCENES, ids=lambda v: str(v).split("/")[-1])
+def test_generic_and_specialised_kernels_give_identical_runs(model, sampler, seed, mcs, monkeypatch, tmp_path):
+    path = _path(model)
+    monkeypatch.chdir(tmp_path)
+    a_sim, a = _run(path, sampler, seed, mcs, "generic", monkeypatch)
+    b_sim, b = _run(path, sampler, seed, mcs, "specialised", monkeypatch)
+    assert a_sim.K.DIGEST != b_sim.K.DIGEST
+    assert a[0] == b[0] and a[0] > 0
+    for x, y, what in zip(a[1:], b[1:], ("field", "ci", "cf", "cp")):
+        assert x.shape == y.shape and x.dtype == y.dtype, what
+        assert np.array_equal(x.view(np.uint8), y.view(np.uint8)), what       # bit for bit (NaN too)
+
+
+def test_every_term_of_these_scenes_has_a_generic_slot():
+    from cc3dml.parse import load_model
+    for model, sampler, _, _ in SCENES:
+        sim = Simulation(load_model(_path(model)), sampler=sampler, seed=1)
+        plan, why = generic.pack_plan(sim.term_kernels, sim.trackers)
+        assert plan is not None, (model, why)
+        assert [generic.SLOTS[i].key for i in plan.slots] == [tk.key for tk in sim.term_kernels]
+
+
+def test_a_term_declared_twice_gets_the_specialised_kernel(monkeypatch):
+    monkeypatch.setenv("CPM_KERNEL", "generic")
+    sim = Simulation(make_model((12, 12, 1), plugins=[volume(), contact()]), seed=1)
+    plan, why = generic.pack_plan(sim.term_kernels + sim.term_kernels[:1], sim.trackers)
+    assert plan is None and "declared twice" in why
+
+
+def test_a_params_type_other_than_the_slots_gets_the_specialised_kernel():
+    sim = Simulation(make_model((12, 12, 1), plugins=[volume(), contact()]), seed=1)
+    tk = sim.term_kernels[0]
+    tk.params = tuple(a.astype(np.float32) for a in tk.params)
+    plan, why = generic.pack_plan(sim.term_kernels, sim.trackers)
+    assert plan is None and "params type" in why
+
+
+def test_unknown_cpm_kernel_value_is_one_clear_error(monkeypatch):
+    monkeypatch.setenv("CPM_KERNEL", "fast")
+    with pytest.raises(ValueError, match="CPM_KERNEL='fast': expected auto, generic or specialised"):
+        Simulation(make_model((12, 12, 1), plugins=[volume()]), seed=1)
+
+
+@pytest.mark.parametrize("spec_ready,generic_ready,kind,background", [
+    (True, True, "specialised", None),          # compiled before: the fast kernel at once
+    (False, True, "generic", "specialised"),    # a new term set: generic now, specialised next run
+    (False, False, "specialised", "generic"),   # a fresh machine: today's compile, generic for later
+])
+def test_auto_mode_chooses_by_what_is_compiled(spec_ready, generic_ready, kind, background, monkeypatch):
+    monkeypatch.setenv("CPM_KERNEL", "auto")
+    gdigest, _ = compose.generic_digest("boundary", "fast")
+    monkeypatch.setattr(compose, "is_compiled", lambda d: generic_ready if d == gdigest else spec_ready)
+    sim = Simulation(make_model((12, 12, 1), plugins=[volume(), contact()]), seed=1)
+    assert sim.kernel_kind == kind and sim._background == background
+
+
+def test_auto_mode_with_an_uncovered_term_is_specialised(monkeypatch):
+    monkeypatch.setenv("CPM_KERNEL", "auto")
+    monkeypatch.setattr(generic, "pack_plan", lambda tks, tr: (None, "no slot"))
+    monkeypatch.setattr(compose, "is_compiled", lambda d: False)
+    sim = Simulation(make_model((12, 12, 1), plugins=[volume(), contact()]), seed=1)
+    assert sim.kernel_kind == "specialised" and sim._background is None and sim.generic_reason == "no slot"
