@@ -70,7 +70,7 @@ def cpm(*args):
 
 
 def fnv(values) -> int:
-    """FNV-1a 32 over the values as little-endian uint32 (the page's data-id-digest)."""
+    """FNV-1a 32 over the values as little-endian uint32 (the page's cpmView.digests())."""
     h = 2166136261
     for b in np.ascontiguousarray(values, dtype="<u4").tobytes():
         h = ((h ^ b) * 16777619) & 0xFFFFFFFF

@@ -1,7 +1,7 @@
 """The HTML player in headless Chromium (Debian's ``chromium`` package; skipped when missing):
 it draws the first frame, steps to the last one, and at every frame the page's decoded cell ids
-(``data-id-digest``), the cell types read back from the canvas pixels (``readTypes()``) and the
-shown field's float32 bits (``data-field-digest``) equal the recorded frame; no console errors.
+(``cpmView.digests()``), the cell types read back from the canvas pixels (``readTypes()``) and the
+shown field's float32 bits equal the recorded frame; no console errors.
 The 3D run is checked the same way on one slice of each axis."""
 import re
 
@@ -30,7 +30,7 @@ def float_digest(a, axis, k):
 
 def drawn(page):
     return page.eval("JSON.stringify({f: +document.body.dataset.frame, mcs: +document.body.dataset.mcs, "
-                     "id: +document.body.dataset.idDigest, fld: +(document.body.dataset.fieldDigest || -1), "
+                     "id: cpmView.digests().id, fld: cpmView.digests().field, "
                      "errors: +document.body.dataset.errors, types: cpmView.readTypes()})")
 
 
@@ -80,7 +80,7 @@ def test_player_draws_each_recorded_2d_frame(run2d, browser, tmp_path):
     page = play_through(browser, html, rf, "z", 0, "color=type")
     assert float(page.eval("document.body.dataset.firstFrameMs")) > 0
     # the last frame drawn is the simulation's final state
-    assert int(page.eval("document.body.dataset.idDigest")) == slice_digest(run2d.final_ids, "z", 0)
+    assert page.eval("cpmView.digests().id") == slice_digest(run2d.final_ids, "z", 0)
     # the chemical field heatmap decodes the recorded float32 values exactly
     play_through(browser, html, rf, "z", 0, "color=type&field=F&fieldmode=only")
 
