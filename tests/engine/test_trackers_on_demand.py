@@ -93,13 +93,8 @@ def test_on_demand_queries_equal_brute_force(geom):
                 assert (c, a) in table[n]
 
 
-<<<<<<< HEAD
-def test_declaring_trackers_adds_nothing_to_the_kernel():
-    from cpm.model.spec import PluginSpec
-=======
 def test_declaring_trackers_adds_nothing_to_the_kernel(specialised_kernels):
     from cpm.model.spec import PluginSpec
->>>>>>> main
     base = make_model((12, 12, 1), plugins=[volume()])
     with_trackers = make_model((12, 12, 1), plugins=[volume(), PluginSpec("NeighborTracker"),
                                                      PluginSpec("PixelTracker"),
