@@ -2,7 +2,7 @@
 
 No numba here: this package only reads and checks models.
 """
-from .errors import ModelError, ModelErrors  # noqa: F401
+from cpm.model.errors import ModelError, ModelErrors  # noqa: F401
 from .parse import load_model, parse_element, parse_file, parse_xml_string  # noqa: F401
 from .project import load_project  # noqa: F401
 from .xmlutils import ElementCC3D  # noqa: F401

@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable, Optional
 
-from .errors import Diagnostics, did_you_mean, suggest
-from .shells import lattice_ndim, order_for_distance
+from cpm.model.errors import Diagnostics, did_you_mean, suggest
+from cpm.model.shells import lattice_ndim, order_for_distance
 from cpm.model.spec import Source
 from .values import ValueProblem, parse_float, parse_int
 

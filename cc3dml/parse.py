@@ -8,7 +8,7 @@ Entry points:
   e.g. XML built in Python).
 
 All problems of one model are collected and raised together as one
-:class:`~cc3dml.errors.ModelErrors`; warnings go to ``ModelSpec.warnings``.  Elements
+:class:`~cpm.model.errors.ModelErrors`; warnings go to ``ModelSpec.warnings``.  Elements
 are handled by the parsers in ``cc3dml.plugins`` (looked up by name in the registry).
 
 Order of work mirrors CompuCell3D: the CellType plugin is read first (other sections
@@ -21,8 +21,8 @@ import os
 from typing import Any, Optional, Union
 
 from .context import ParseContext, element_children, is_element, xpath_of
-from .errors import Diagnostics, ModelError, ModelErrors, did_you_mean
-from .memory import check_model as check_memory
+from cpm.model.errors import Diagnostics, ModelError, ModelErrors, did_you_mean
+from cpm.model.memory import check_model as check_memory
 from .plugins import registry
 from .plugins.base import PLUGIN, ROLE_INITIALIZER, STEPPABLE
 from .potts import parse_metadata, parse_potts

@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Optional
 
 from .context import ParseContext
-from .errors import did_you_mean
+from cpm.model.errors import did_you_mean
 from cpm.model.spec import PottsSpec
 
 KNOWN = (

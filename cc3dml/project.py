@@ -13,7 +13,7 @@ import re
 from typing import Optional
 
 from .context import ParseContext, xpath_of
-from .errors import Diagnostics
+from cpm.model.errors import Diagnostics
 from .filerefs import check_inside
 from cpm.model.spec import ProjectSpec, ResourceSpec, Source
 from .xmlsafe import entity_nodes, parse_bytes

@@ -12,7 +12,7 @@ from typing import Optional, Union
 
 from lxml import etree
 
-from .errors import ModelError
+from cpm.model.errors import ModelError
 
 _DECL = re.compile(r"^\s*<\?xml[^>]*\?>", re.IGNORECASE)
 

@@ -43,7 +43,7 @@ class Simulation:
         LengthConstraint's float32 / double arithmetic (everything else of the version kept)."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; choose one of {', '.join(SAMPLERS)}")
-        from cc3dml.memory import require as require_memory
+        from cpm.model.memory import require as require_memory
         require_memory(model, sampler)       # ModelErrors with the estimate, before allocating
         self.model = model
         self.sampler = sampler

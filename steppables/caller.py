@@ -58,7 +58,7 @@ class CC3DCaller:
                                       "supported yet")
 
     def run(self):
-        from cc3dml.errors import ModelErrors
+        from cpm.model.errors import ModelErrors
         from .compat import aliases
         from .project import exec_project, report_error
         self.init_simulation()

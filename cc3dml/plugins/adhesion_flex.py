@@ -55,7 +55,7 @@ def _molecule_index(e, ctx, index, attr: str, where: str):
     if name is None:
         return None
     if name not in index:
-        from ..errors import did_you_mean
+        from cpm.model.errors import did_you_mean
         ctx.error(e, f"{where}: molecule '{name}' was not declared in an <AdhesionMolecule> element",
                   did_you_mean(name, index, "molecules") or f'add <AdhesionMolecule Molecule="{name}"/>')
         return None

@@ -23,7 +23,7 @@ yet makes this plugin not implemented too.
 """
 from __future__ import annotations
 
-from ..errors import did_you_mean
+from cpm.model.errors import did_you_mean
 from cpm.model.spec import ChemicalFieldSpec, ChemotaxisByTypeSpec, ChemotaxisParams
 from .base import ElementParser
 from .diffusion_solver_fe import declared_fields

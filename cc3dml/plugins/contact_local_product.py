@@ -22,7 +22,7 @@ error (CompuCell3D: "You must list specificity coefficients between all cell typ
 """
 from __future__ import annotations
 
-from ..errors import did_you_mean
+from cpm.model.errors import did_you_mean
 from cpm.model.spec import ContactLocalProductParams
 from .base import ElementParser
 from .contact import energy_table, neighborhood, require_celltype

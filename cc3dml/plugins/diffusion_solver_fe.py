@@ -38,7 +38,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Optional
 
-from ..errors import did_you_mean
+from cpm.model.errors import did_you_mean
 from cpm.model.spec import (BC_DERIVATIVE, BC_PERIODIC, BC_VALUE, DiffusionFieldSpec, DiffusionSolverFESpec, Source)
 from ..values import ValueProblem, parse_int
 from .base import ROLE_STEPPABLE, STEPPABLE, ElementParser

@@ -12,7 +12,7 @@ import os
 from cpm.model.excerpt import Excerpt
 from cpm.model.pif import PifError, read_pif
 
-from ..errors import did_you_mean
+from cpm.model.errors import did_you_mean
 from ..filerefs import check_inside
 from cpm.model.spec import PIFInitializerSpec
 from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser

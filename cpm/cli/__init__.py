@@ -74,7 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def input_errors() -> tuple:
     """Exceptions that mean "the model or an input file is wrong": their message is the report."""
-    from cc3dml.errors import ModelErrors
+    from cpm.model.errors import ModelErrors
     from cpm.model.concentration import ConcentrationFileError
     from cpm.io.outputs import OutputFolderError
     from cpm.model.pif import PifError

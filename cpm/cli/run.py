@@ -30,7 +30,7 @@ def add_arguments(p):
 def main(args) -> int:
     """Load (errors: exit 1 before anything is written), prepare the run folder (before the first
     MCS), run, write the outputs; a signal stops the run at an MCS and still writes them."""
-    from cc3dml.errors import ModelErrors
+    from cpm.model.errors import ModelErrors
     from cpm import api
     from cpm.interrupts import RunInterrupted
     from cpm.io.outputs import prepare_run_folder
@@ -147,7 +147,7 @@ def print_summary(s, out, wall):
 def run_python_project(path, args, out) -> int:
     """``cpm run project.cc3d`` for a project with Python: exit status.  The run folder ``out``
     was prepared by the caller (cpm.io.outputs.prepare_run_folder)."""
-    from cc3dml.errors import ModelErrors
+    from cpm.model.errors import ModelErrors
     from cpm.cli import input_errors
     from cpm.interrupts import RunInterrupted
     from steppables import compucellsetup as setup

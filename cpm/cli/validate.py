@@ -68,7 +68,7 @@ def _python_files(proj) -> list[str]:
 
 # ------------------------------------------------------------------------------ the command
 def _print_model(path, model) -> None:
-    from cc3dml.memory import estimate
+    from cpm.model.memory import estimate
     for w in model.warnings:
         print(f"warning: {w}", file=sys.stderr)
     p = model.potts
@@ -84,7 +84,7 @@ def _exec_model(path, cc3d_version):
 
 
 def main(args) -> int:
-    from cc3dml.errors import ModelErrors
+    from cpm.model.errors import ModelErrors
     from cpm import api
     path = args.model
     if not os.path.exists(path):             # the same words as `cpm run`

@@ -4,14 +4,14 @@ arrays the engine really allocates (tracemalloc, which numpy reports to).
 
 Tolerances: the persistent state is counted array by array, so it must agree within 2 % + 1 MiB
 (small per-type and per-term tables are not counted); the transients (initialisation, cells.csv,
-field.png) are fitted coefficients (cc3dml/memory.py), asked to agree within 20 %."""
+field.png) are fitted coefficients (cpm/model/memory.py), asked to agree within 20 %."""
 import tracemalloc
 
 import pytest
 
 from cc3dml import ModelErrors, parse_xml_string
-from cc3dml import memory
-from cc3dml.memory import MiB, cell_capacity, estimate, neighbour_count
+from cpm.model import memory
+from cpm.model.memory import MiB, cell_capacity, estimate, neighbour_count
 
 GiB = 1024 ** 3
 

@@ -6,7 +6,7 @@ measures it); the tests check the report itself and that each parent's children 
 once, however many messages point into it."""
 from cc3dml import ModelErrors, parse_xml_string
 from cc3dml import context as ctxmod
-from cc3dml.errors import Diagnostics
+from cpm.model.errors import Diagnostics
 
 N = 20_000
 
