@@ -186,4 +186,4 @@ def test_bad_input_as_a_subprocess(case, tmp_path):
 
 
 def test_sources_are_importable_from_a_checkout():
-    assert (ROOT / "cpm" / "cli.py").is_file()
+    assert (ROOT / "cpm" / "cli" / "__init__.py").is_file()
