@@ -189,6 +189,7 @@ class SBMLSolverHelper:
             except (RuntimeError, TypeError, ValueError) as e:
                 raise SBMLError(at_site(f"{method}: options: {key} = {value!r} refused by libRoadRunner: "
                                         f"{e}")) from None
+        rr._refresh()
 
     # ------------------------------------------------------------------ paths and translation
     def normalize_path(self, path: str) -> str:

@@ -6,8 +6,8 @@ libRoadRunner's; this class only keeps CompuCell3D's bookkeeping (``path``, ``ab
 
     timeEnd = timeStart + n * stepSize;  simulate(timeStart, timeEnd, steps=n);  timeStart = timeEnd
 
-For n = 1 with the CVODE integrator (fixed output steps, ``variable_step_size`` off, as
-simulate() forces) the same integration is asked of ``oneStep(timeStart, timeEnd - timeStart)``,
+For n = 1 with the CVODE integrator (``variable_step_size`` off, as simulate() with a step
+count forces) the same integration is asked of ``oneStep(timeStart, timeEnd - timeStart)``,
 which restarts CVODE at timeStart and integrates to timeEnd exactly as simulate() does (bit for
 bit: tests/steppables/test_sbml_solver.py) without simulate()'s Python-side option handling and
 result matrix (about 6 µs instead of 33 µs for a two-species model).  Other integrators
@@ -54,8 +54,7 @@ class RoadRunnerPy(_RoadRunner):
         clock = self._clock
         start = clock[0]
         end = start + _numSteps * (_stepSize if _stepSize > 0.0 else self.stepSize)
-        cv = self._cvode
-        if _numSteps == 1 and cv is not None and not cv.getValue("variable_step_size"):
+        if _numSteps == 1 and self._one_step:
             _ONE_STEP(self, start, end - start, True)
         else:
             self.simulate(start, end, steps=_numSteps)
@@ -91,10 +90,18 @@ class RoadRunnerPy(_RoadRunner):
         _RoadRunner.setIntegrator(self, *args, **kwargs)
         self._refresh()
 
+    def setIntegratorSetting(self, *args, **kwargs):
+        _RoadRunner.setIntegratorSetting(self, *args, **kwargs)
+        self._refresh()
+
     def _refresh(self):
-        # the CVODE integrator object when timestep() may use oneStep (see the module docstring)
+        """Whether timestep() may use oneStep: CVODE with variable_step_size off (see the module
+        docstring).  Read here, not at every step (reading an integrator setting costs about as
+        much as a small model's step); a setting written on the integrator object itself
+        (``rr.getIntegrator().variable_step_size = True``) is seen after the next setIntegrator()."""
         ig = self.getIntegrator() if self.isModelLoaded() else None
-        self.__dict__["_cvode"] = ig if ig is not None and ig.getName() == "cvode" else None
+        self.__dict__["_one_step"] = bool(ig is not None and ig.getName() == "cvode"
+                                          and not ig.getValue("variable_step_size"))
 
     # ------------------------------------------------------------------ values, with clear errors
     def __getitem__(self, key):

@@ -374,3 +374,24 @@ def test_models_on_focal_point_plasticity_links():
         run_steppables(sim, [Body(step=step)], steps=20)
     assert log["A"] == pytest.approx(0.5, rel=1e-9) and log["same_dict"]
     assert log["victim_rr"].timeStart == pytest.approx(1.0)       # 5 steps (MCS 10-14), not after deletion
+
+
+def test_variable_step_size_option_still_integrates_as_compucell3d_simulate():
+    """With variable_step_size on, timestep() goes through simulate() (which fixes the step for
+    the call, as CompuCell3D's timestep does): same values as the reference simulate calls."""
+    import roadrunner
+    holder = {}
+
+    def start(s):
+        s.add_antimony_to_cell(model_string=TWO, model_name="m", cell=_first(s), step_size=0.3,
+                               options={"variable_step_size": True})
+        holder["ref"] = roadrunner.RoadRunner(_first(s).sbml._rr_m.getCurrentSBML())
+        holder["ref"].getIntegrator().setValue("variable_step_size", True)
+
+    def step(s, mcs):
+        s.timestep_sbml()
+        holder["ref"].simulate(0.3 * mcs, 0.3 * mcs + 0.3, steps=1)
+        assert _first(s).sbml.m["B"] == holder["ref"]["B"]
+
+    s = _run(start, step, steps=6)
+    assert not _first(s).sbml._rr_m._one_step
