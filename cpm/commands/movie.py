@@ -42,6 +42,12 @@ def main(args) -> int:
     if ext not in (".mp4", ".gif"):
         print(f"error: --out {args.out}: the movie must end in .mp4 or .gif", file=sys.stderr)
         return 2
+    if not args.fps > 0:
+        print(f"error: --fps must be a positive number of frames per second, got {args.fps}", file=sys.stderr)
+        return 2
+    if args.scale is not None and args.scale < 1:
+        print(f"error: --scale must be at least 1 pixel per site, got {args.scale}", file=sys.stderr)
+        return 2
     try:
         import imageio.v2 as imageio
         if ext == ".mp4":
