@@ -39,7 +39,8 @@ import os
 import random
 from typing import Union
 
-from .errors import (SBMLError, SBMLExtraMissing, SBMLModelNotFound, at_site, missing_extra, suggest)
+from .errors import (SBMLError, SBMLExtraMissing, SBMLModelNotFound, SBMLNameError, at_site, missing_extra,
+                     suggest)
 from .fetchers import CELL_KEY, LINK_KEY
 
 #: CompuCell3D's old option names -> libRoadRunner integrator settings
@@ -604,7 +605,8 @@ class SBMLSolverHelper:
             else:
                 names = list(free_floating())
                 owner = "in the list of free floating SBML models"
-            raise SBMLModelNotFound(at_site(f"{method}: Could not find model {model_name} {owner}"
+            # RuntimeError as CompuCell3D raises here (and a LookupError)
+            raise SBMLNameError(at_site(f"{method}: Could not find model {model_name} {owner}"
                                             f"{suggest(model_name, names)}; there: {', '.join(names) or 'none'}"))
         return rr
 

@@ -133,6 +133,16 @@ def test_unknown_model_name_on_a_cell_and_free_floating():
     _assert_clear(e, SBMLModelNotFound, "id=decai", "did you mean 'decay'")
     assert isinstance(e, KeyError)
 
+    def body2(s):
+        c = next(iter(s.cell_list))
+        s.add_antimony_to_cell(model_string=DECAY, model_name="decay", cell=c)
+        s.get_sbml_value("decai", "S", cell=c)
+
+    e, at = _raise_in_start(body2)
+    assert _assert_clear(e, SBMLNameError, "get_sbml_value: Could not find model decai attached to cell.id=",
+                         "did you mean 'decay'") == at
+    assert isinstance(e, RuntimeError)                # what CompuCell3D raises there
+
     e, at = _raise_in_start(lambda s: s.sbml.nothing)
     _assert_clear(e, SBMLModelNotFound, '"free floating" SBML solver with id=nothing', "there are none")
 
