@@ -203,3 +203,17 @@ def test_cpm_run_prints_only_the_users_frames(tmp_path, capsys):
     assert f"{steppables_file}:4: add_sbml_to_cell_types: SBML file 'Simulation/missing.sbml' not found" in err
     assert str(proj) in err                                  # where it looked: the project folder
     assert os.sep + "steppables" + os.sep + "sbml" not in err and "roadrunner" not in err.lower(), err
+
+
+def test_an_integration_failure_names_the_model_and_the_timestep_call():
+    """S' = S² from S = 1 blows up at t = 1: CVODE fails inside a step of 2; the error names the
+    model and cell, libRoadRunner's reason, and the user's timestep_sbml() line."""
+    blow = "model blow()\n  -> S; S*S\n  S = 1\nend"
+
+    def body(s):
+        c = next(iter(s.cell_list))
+        s.add_antimony_to_cell(model_string=blow, model_name="b", cell=c, step_size=2.0)
+        s.timestep_sbml()
+
+    e, at = _raise_in_start(body)
+    assert _assert_clear(e, SBMLError, "timestep_sbml: SBML model 'b' of cell", "libRoadRunner failed") == at
