@@ -2,8 +2,8 @@
 a 100^3 run of 50 frames (peer-scene dynamics: Volume + Contact, T 10, the default sampler; a
 frame every 2 MCS in 2D, every MCS in 3D), recorded as ``cpm run --snapshot-every`` records them.
 Measured in headless Chromium (cpm/viewer/headless.py): HTML size, encoding seconds, time to the
-first drawn frame (from navigation start), milliseconds per step while playing forward, and a
-seek to the middle of the run (decodes from the previous key frame).
+first drawn frame (from navigation start), milliseconds per step forward (decode + draw, timed in
+the page), and a seek to the middle of the run (decodes forward from the previous key frame).
 
     python benchmarks/viewer_size.py [--quick] [--json out/bench/viewer_size.json]
 """
@@ -75,22 +75,22 @@ def record(sim, out, frames, every):
 
 
 def measure(browser, html, n_frames, steps=20):
+    """(first frame ms, ms per forward step, ms of a seek, console errors), timed inside the page
+    (performance.now around cpmView.setFrame: decoding and drawing, no driver round trips)."""
     page = browser.open(Path(html).resolve().as_uri())
     page.wait_for("document.body && document.body.dataset.firstFrameMs", timeout=300)
     first = float(page.eval("document.body.dataset.firstFrameMs"))
     steps = min(steps, n_frames - 1)
-    t = time.perf_counter()
-    for i in range(1, steps + 1):
-        page.eval("document.getElementById('next').click()")
-        page.wait_for(f"document.body.dataset.frame === '{i}'", timeout=120, poll=0.002)
-    step_ms = 1000 * (time.perf_counter() - t) / steps
     mid = min(n_frames - 1, (n_frames // 2) // 25 * 25 + 12)   # 12 frames after a key frame (every 25)
-    t = time.perf_counter()
-    page.eval(f"cpmView.setFrame({mid})")
-    page.wait_for(f"document.body.dataset.frame === '{mid}'", timeout=120, poll=0.002)
-    seek_ms = 1000 * (time.perf_counter() - t)
-    errors = list(page.console_errors)
-    return first, step_ms, seek_ms, errors
+    step_ms, seek_ms = page.eval(f"""(async () => {{
+        let t = performance.now();
+        for (let i = 1; i <= {steps}; i++) await cpmView.setFrame(i);
+        const step = (performance.now() - t) / {steps};
+        t = performance.now();
+        await cpmView.setFrame({mid});
+        return [step, performance.now() - t]; }})()""", await_promise=True, timeout=300)
+    assert page.eval("document.body.dataset.frame") == str(mid)
+    return first, step_ms, seek_ms, list(page.console_errors)
 
 
 def main(argv=None):
@@ -131,7 +131,8 @@ def main(argv=None):
         print(f"{r['case']:12s} {r['frames']:6d} {r['cells']:5d} {r['frames_bytes'] / 1e6:9.2f} "
               f"{r['html_bytes'] / 1e6:8.2f} {r['encode_seconds']:8.2f} {r['first_frame_ms']:14.0f} "
               f"{r['step_ms']:8.1f} {r['seek_ms']:8.1f}" + ("  ERRORS" if r["console_errors"] else ""))
-    print("(first frame: from navigation start, in headless Chromium; step: one 'next' click to the drawn frame)")
+    print("(headless Chromium; first frame: from navigation start to the first frame drawn; step: decode and "
+          "draw the next frame; seek: to 12 frames after a key frame; timed in the page)")
     write_json(a.json, {"benchmark": "viewer_size", "machine": machine(), "rows": rows})
     print(f"JSON: {a.json}")
 
