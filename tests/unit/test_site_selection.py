@@ -1,6 +1,6 @@
 """Replay CompuCell3D's pixel-copy site selection from its recorded traces.
 
-For a scene of /work/shared/cc3d-conformance we rebuild the initial lattice from its PIF and
+For a scene of the shared cc3d-conformance folder we rebuild the initial lattice from its PIF and
 then generate CompuCell3D's attempts from the Legacy (Knuth) stream with the scene's seed:
 per attempt x, y, z (z drawn even when Nz == 1), skip a frozen source, the neighbour index k
 in [0, maxNeighborIndex], skip an off-lattice (NoFlux) target, a same-cell target or a frozen
