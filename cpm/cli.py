@@ -100,12 +100,11 @@ def main(argv=None) -> int:
     previous = interrupts.install()
     try:
         return int(args._module.main(args) or 0)
-    except interrupts.RunInterrupted as e:
-        print(f"\n{name}: interrupted by {e.name}", file=sys.stderr)
-        return e.exit_code
-    except KeyboardInterrupt:
-        print(f"\n{name}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:     # RunInterrupted (SIGINT/SIGTERM) or Python's own Ctrl-C
+        interrupts.stop_children()     # worker processes: do not wait for their runs in flight
+        sig = e.name if isinstance(e, interrupts.RunInterrupted) else "SIGINT"
+        print(f"\n{name}: interrupted by {sig}", file=sys.stderr)
+        return e.exit_code if isinstance(e, interrupts.RunInterrupted) else 130
     except _input_errors() as e:
         if debug:
             traceback.print_exc()

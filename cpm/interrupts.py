@@ -137,3 +137,16 @@ def shielded():
         _shield -= 1
     if before is None and _pending is not None and installed():
         raise RunInterrupted(_pending)
+
+
+def stop_children() -> int:
+    """Terminate this process's multiprocessing children (the workers of a process pool), so a
+    command stopped by a signal does not wait for the runs in flight; returns how many."""
+    import multiprocessing
+    n = 0
+    for child in multiprocessing.active_children():
+        child.terminate()
+        n += 1
+    for child in multiprocessing.active_children():
+        child.join(timeout=5)
+    return n

@@ -161,12 +161,10 @@ def main(args) -> int:
 
 def stop_workers() -> None:
     """End the measurement's worker processes now (an interrupted measurement does not wait for
-    the runs in flight)."""
+    the runs in flight), then drop the pools."""
     from cpm.evolution import replicates
-    for ex in list(replicates._POOLS.values()):
-        for proc in list((getattr(ex, "_processes", None) or {}).values()):
-            if proc.is_alive():
-                proc.terminate()
+    from cpm.interrupts import stop_children
+    stop_children()
     replicates.shutdown_pools()
 
 
