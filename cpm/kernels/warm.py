@@ -43,6 +43,17 @@ def compile_entry_points(K, sampler: str, S, TP, A, rng_state, term_out, full: b
             mod.rebuild_boundary.compile((ty(S),))
 
 
+def stand_in(obj):
+    """Arrays replaced by zero arrays of the same dtype and ndim, shape (1, ...): the same numba
+    types, so compiling for them is compiling for the real ones, and the zero-work calls of
+    ``compile_entry_points`` read nothing past element 0 (an empty active-pair set)."""
+    if isinstance(obj, np.ndarray):
+        return np.zeros((1,) * obj.ndim, dtype=obj.dtype)
+    if isinstance(obj, tuple):
+        return tuple(stand_in(o) for o in obj)
+    return obj
+
+
 def spawn(digest: str, module_path: Path, sampler: str, S, TP, A, rng_state, term_out) -> bool:
     """Compile module ``digest`` in a detached low-priority process (at most one per digest
     at a time: a lock file).  Returns False when one is already running."""
@@ -61,7 +72,7 @@ def spawn(digest: str, module_path: Path, sampler: str, S, TP, A, rng_state, ter
     args = d / f"k_{digest}.args.pkl"
     tmp = args.with_suffix(f".{os.getpid()}.tmp")
     with open(tmp, "wb") as f:
-        pickle.dump((digest, str(module_path), sampler, S, TP, A, rng_state, term_out), f)
+        pickle.dump((digest, str(module_path), sampler) + stand_in((S, TP, A)) + (rng_state, term_out), f)
     os.replace(tmp, args)
     root = str(Path(__file__).resolve().parents[2])            # the folder holding the cpm package
     env = dict(os.environ, CPM_KERNEL="specialised",

@@ -104,3 +104,32 @@ def test_auto_mode_with_an_uncovered_term_is_specialised(monkeypatch):
     monkeypatch.setattr(compose, "is_compiled", lambda d: False)
     sim = Simulation(make_model((12, 12, 1), plugins=[volume(), contact()]), seed=1)
     assert sim.kernel_kind == "specialised" and sim._background is None and sim.generic_reason == "no slot"
+
+
+def test_background_compile_marks_the_specialised_kernel_compiled(monkeypatch, tmp_path):
+    """warm.spawn pickles stand-in arguments and starts ``python -m cpm.kernels.warm``; run that
+    entry point here (the module is already loaded, so nothing compiles) and check that it
+    compiles the entry points for the real argument types, marks the digest and cleans up."""
+    import subprocess
+    from cpm.kernels import warm
+    monkeypatch.setenv("CPM_KERNEL", "specialised")
+    sim = Simulation(make_model((12, 12, 1), plugins=[volume(), contact()]), seed=1)
+    sim.warm_up()
+    monkeypatch.setattr(compose, "_cache_dir", lambda: tmp_path)     # locks and arguments: here
+    started = []
+    monkeypatch.setattr(subprocess, "Popen", lambda cmd, **kw: started.append((cmd, kw)))
+    marked = []
+    monkeypatch.setattr(compose, "mark_compiled", marked.append)
+    digest, src = compose.kernel_digest(sim.term_kernels, sim.trackers, sim.sampler, sim.rng_kind)
+    assert warm.spawn(digest, compose.write_source(digest, src), sim.sampler, sim.S, sim.TP, sim.A,
+                      sim.rng_state, sim.term_out)
+    assert not warm.spawn(digest, compose.write_source(digest, src), sim.sampler, sim.S, sim.TP, sim.A,
+                          sim.rng_state, sim.term_out)          # one compile per digest at a time
+    (cmd, kw), = started
+    assert cmd[1:3] == ["-m", "cpm.kernels.warm"] and kw["env"]["CPM_KERNEL"] == "specialised"
+    sigs = {n: len(getattr(sim.K, n).signatures) for n in ("set_pixels", "sweep_boundary", "sweeps_boundary")}
+    assert warm.main([cmd[3]]) == 0
+    assert marked == [digest]
+    assert {n: len(getattr(sim.K, n).signatures) for n in sigs} == sigs     # stand-ins have the real types
+    assert not list(compose._cache_dir().glob(f"k_{digest}.compiling"))
+    assert not list(compose._cache_dir().glob(f"k_{digest}.args.pkl"))
