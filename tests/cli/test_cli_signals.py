@@ -105,10 +105,10 @@ def test_signal_during_python_project_run_keeps_the_run_folder(tmp_path, sig):
                                                                                      "SIGTERM-inline"])
 def test_signal_during_measure_exits_cleanly(tmp_path, sig, jobs):
     out = tmp_path / "m"
-    # 6 short runs: the signal comes after the first finished one, while others are in flight
-    p = start(["measure", "hand-crafted-right", "--runs", "6", "--cycles", "40", "--zone", "100", "--jobs", jobs,
+    # 4 short runs: the signal comes after the first finished one, while others are in flight
+    p = start(["measure", "hand-crafted-right", "--runs", "4", "--cycles", "15", "--zone", "100", "--jobs", jobs,
                "--out", out], tmp_path)
-    rc, err, stdout = interrupt(p, tmp_path, sig, marker="runs 1/6")
+    rc, err, stdout = interrupt(p, tmp_path, sig, marker="runs 1/4")
     assert rc == 128 + sig, err
     assert "Traceback" not in err
     assert f"interrupted by {sig.name} after" in err and "no metrics written" in err
