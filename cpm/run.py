@@ -41,10 +41,6 @@ from cpm import interrupts
 from cpm.simulation import Simulation
 
 
-class TraceMismatch(RuntimeError):
-    pass
-
-
 @dataclass
 class RunResult:
     mcs: int = 0                       # MCS completed (steppable steps included)
