@@ -113,3 +113,28 @@ def test_signal_during_measure_exits_cleanly(tmp_path, sig, jobs):
     assert "Traceback" not in err
     assert f"interrupted by {sig.name} after" in err and "no metrics written" in err
     assert not (out / "measure.json").exists() and "D = " not in stdout
+
+
+def test_library_ctrl_c_in_a_project_keeps_the_run_folder(tmp_path):
+    """Without the cpm command's handler (cpm.api, CC3DCaller) Python's own KeyboardInterrupt
+    becomes RunInterrupted carrying the MCS reached, and the run folder is written."""
+    import shutil
+    from cpm import api
+    from cpm.interrupts import RunInterrupted
+    proj = tmp_path / "proj"
+    shutil.copytree(PYTHON_PROJECT.parent, proj)
+    stp = proj / "Simulation" / "cellsort_pythonSteppables.py"
+    stp.write_text(stp.read_text() + (
+        "\n\ndef _ctrl_c(self, mcs):\n"
+        "    if mcs == 3:\n"
+        "        raise KeyboardInterrupt\n"
+        "for _cls in [c for c in list(globals().values()) if isinstance(c, type) and c.__module__ == __name__]:\n"
+        "    if hasattr(_cls, 'step'):\n"
+        "        _cls.step = _ctrl_c\n"))
+    out = tmp_path / "out"
+    with pytest.raises(RunInterrupted) as info:
+        api.run_project(str(proj / "cellsort_python.cc3d"), out=str(out), steps=50, seed=1)
+    assert info.value.name == "SIGINT" and info.value.result.mcs == 3
+    s = json.loads((out / "summary.json").read_text())
+    assert s["interrupted"] is True and s["signal"] == "SIGINT" and s["mcs"] == 3 and "error" not in s
+    assert (out / "cells.csv").exists() and (out / "field.png").exists()
