@@ -105,11 +105,36 @@ def test_signal_during_python_project_run_keeps_the_run_folder(tmp_path, sig):
                                                                                      "SIGTERM-inline"])
 def test_signal_during_measure_exits_cleanly(tmp_path, sig, jobs):
     out = tmp_path / "m"
-    # 6 short runs: the signal comes after the first finished one, while others are in flight
-    p = start(["measure", "hand-crafted-right", "--runs", "6", "--cycles", "40", "--zone", "100", "--jobs", jobs,
+    # 4 short runs: the signal comes after the first finished one, while others are in flight
+    p = start(["measure", "hand-crafted-right", "--runs", "4", "--cycles", "15", "--zone", "100", "--jobs", jobs,
                "--out", out], tmp_path)
-    rc, err, stdout = interrupt(p, tmp_path, sig, marker="runs 1/6")
+    rc, err, stdout = interrupt(p, tmp_path, sig, marker="runs 1/4")
     assert rc == 128 + sig, err
     assert "Traceback" not in err
     assert f"interrupted by {sig.name} after" in err and "no metrics written" in err
     assert not (out / "measure.json").exists() and "D = " not in stdout
+
+
+def test_library_ctrl_c_in_a_project_keeps_the_run_folder(tmp_path):
+    """Without the cpm command's handler (cpm.api, CC3DCaller) Python's own KeyboardInterrupt
+    becomes RunInterrupted carrying the MCS reached, and the run folder is written."""
+    import shutil
+    from cpm import api
+    from cpm.interrupts import RunInterrupted
+    proj = tmp_path / "proj"
+    shutil.copytree(PYTHON_PROJECT.parent, proj)
+    stp = proj / "Simulation" / "cellsort_pythonSteppables.py"
+    stp.write_text(stp.read_text() + (
+        "\n\ndef _ctrl_c(self, mcs):\n"
+        "    if mcs == 3:\n"
+        "        raise KeyboardInterrupt\n"
+        "for _cls in [c for c in list(globals().values()) if isinstance(c, type) and c.__module__ == __name__]:\n"
+        "    if hasattr(_cls, 'step'):\n"
+        "        _cls.step = _ctrl_c\n"))
+    out = tmp_path / "out"
+    with pytest.raises(RunInterrupted) as info:
+        api.run_project(str(proj / "cellsort_python.cc3d"), out=str(out), steps=50, seed=1)
+    assert info.value.name == "SIGINT" and info.value.result.mcs == 3
+    s = json.loads((out / "summary.json").read_text())
+    assert s["interrupted"] is True and s["signal"] == "SIGINT" and s["mcs"] == 3 and "error" not in s
+    assert (out / "cells.csv").exists() and (out / "field.png").exists()
