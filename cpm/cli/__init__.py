@@ -28,6 +28,7 @@ COMMANDS = {
     "view": "Write a self-contained HTML player of a run's frames (cpm run --snapshot-every N)",
     "movie": "Write a movie (.mp4 or .gif) of a run's frames",
     "export": "Export a run's frames (--vtk: .vti files and a .pvd time series for ParaView)",
+    "examples": "List the example projects that ship with cpm, or copy one out to start from (--copy NAME DIR)",
 }
 
 
@@ -79,7 +80,8 @@ def input_errors() -> tuple:
     from cpm.io.outputs import OutputFolderError
     from cpm.model.pif import PifError
     from cpm.io.trace import TraceError
-    return (ModelErrors, OutputFolderError, TraceError, PifError, ConcentrationFileError)
+    from cpm.resources import ResourceError
+    return (ModelErrors, OutputFolderError, TraceError, PifError, ConcentrationFileError, ResourceError)
 
 
 def _message(e) -> str:

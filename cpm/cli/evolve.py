@@ -1,9 +1,11 @@
-"""``cpm evolve CONFIG.yaml``: the paper's genetic algorithm over protocell morphologies.
+"""``cpm evolve [CONFIG.yaml]``: the paper's genetic algorithm over protocell morphologies.
 
-    cpm evolve models/protocell/evolve.yaml --out out/evo --workers 2
+    cpm evolve --out out/evo --workers 2        # the packaged paper setting
+    cpm evolve --print-config > evolve.yaml     # write it out for editing, then
+    cpm evolve evolve.yaml --out out/evo --workers 2
     cpm evolve --resume out/evo                 # continue an interrupted run
     cpm evolve --plot out/evo                   # redraw the figures from the files
-    cpm evolve models/protocell/evolve.yaml --scheduler tcp://host:8786   # dask cluster
+    cpm evolve evolve.yaml --scheduler tcp://host:8786   # dask cluster
 
 Exit status: 0 done; 1 bad input (config file, checkpoint, partial.jsonl, a folder that is not an
 evolution's); 2 bad command-line use (conflicting or out-of-range options); 130 interrupted.
@@ -17,7 +19,10 @@ OVERRIDES = ("seed", "population", "generations", "runs", "cycles")
 
 
 def add_arguments(p):
-    p.add_argument("config", nargs="?", help="evolution config (YAML), e.g. models/protocell/evolve.yaml")
+    p.add_argument("config", nargs="?",
+                   help="evolution config (YAML; default: the paper's setting, see --print-config)")
+    p.add_argument("--print-config", action="store_true",
+                   help="write the packaged paper setting to stdout (to edit and pass as CONFIG) and exit")
     p.add_argument("--out", "-o", help="output directory (default out/evolve)")
     p.add_argument("--resume", metavar="DIR", help="continue the evolution checkpointed in DIR")
     p.add_argument("--plot", metavar="DIR", help="redraw the figures of DIR from its files and exit")
@@ -36,6 +41,8 @@ def add_arguments(p):
 
 def _usage(args) -> str | None:
     """Why this combination of options cannot work, or None."""
+    if args.print_config and (args.config or args.resume or args.plot):
+        return "--print-config writes the packaged paper setting and does nothing else; give it alone"
     if args.plot and (args.config or args.resume):
         return "--plot DIR redraws the figures of DIR and does nothing else; give it alone"
     if args.resume:
@@ -47,8 +54,6 @@ def _usage(args) -> str | None:
                     f"(only --generations can extend it)")
         if args.out:
             return "--resume DIR writes into DIR; do not give --out too"
-    elif not args.plot and not args.config:
-        return "give a CONFIG.yaml (e.g. models/protocell/evolve.yaml), --resume DIR or --plot DIR"
     if args.workers is not None and args.workers < 1:
         return f"--workers {args.workers}: give 1 (this process) or more worker processes"
     if args.workers is not None and args.scheduler:
@@ -64,6 +69,10 @@ def main(args) -> int:
         print(f"cpm evolve: {why}", file=sys.stderr)
         return 2
     try:
+        if args.print_config:
+            with open(E.paper_config_path(), encoding="utf-8") as f:
+                sys.stdout.write(f.read())
+            return 0
         if args.plot:
             for f in E.plot(args.plot):
                 print(f)
@@ -73,7 +82,7 @@ def main(args) -> int:
                        scheduler=args.scheduler, resume=True, progress=not args.quiet)
             print(f"results in {args.resume} ({ck.next_generation} of {ck.config['generations']} generations done)")
             return 0
-        cfg = E.load_config(args.config, {k: getattr(args, k) for k in OVERRIDES})
+        cfg = E.load_config(args.config or E.paper_config_path(), {k: getattr(args, k) for k in OVERRIDES})
         out = args.out or "out/evolve"
         E.run(cfg, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
         print(f"results in {out}")

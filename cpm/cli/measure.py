@@ -5,7 +5,8 @@ the paper's metrics (D, σ, F).
     cpm measure 4000050000000000000000000 --json
 
 GENOME_OR_NAME: a genome (25 symbols row by row from the top: codes 0/3/4/5 or letters
-N/P/E/L) or a name from models/protocell/genomes.yaml (``cpm measure --list``).
+N/P/E/L) or a name from the packaged genomes.yaml (models/protocell/ in the repository;
+``cpm measure --list``).  The model is the packaged protocell project (cpm/resources.py).
 """
 from __future__ import annotations
 
@@ -61,8 +62,10 @@ def _progress(quiet):
 
 
 def list_named(stream=None) -> int:
-    from cpm.protocell.genome import named_genomes
+    from cpm.protocell.genome import GENOMES_YAML, named_genomes
+    from cpm.resources import require
     stream = stream or sys.stdout
+    require(GENOMES_YAML, "the named genomes")
     for name, e in named_genomes().items():
         print(f"{name:20s} {e['genome']}  {e.get('description', '')}", file=stream)
     return 0
@@ -105,6 +108,7 @@ def main(args) -> int:
     from cpm.protocell.replicates import evaluate
     from cpm.interrupts import RunInterrupted
     from cpm.io.outputs import prepare_run_folder
+    from cpm.resources import require_protocell
     if args.list:
         return list_named()
     if not args.genome:
@@ -115,6 +119,7 @@ def main(args) -> int:
     except GenomeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    require_protocell("the model cpm measure runs")
     if args.out:
         prepare_run_folder(args.out, args.overwrite, command="measure")
     done = [0, args.runs]

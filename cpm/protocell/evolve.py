@@ -4,7 +4,8 @@
     cfg = load_config("models/protocell/evolve.yaml", overrides={"generations": 5})
     run(cfg, "out/evo", workers=2)
 
-* Configuration (models/protocell/evolve.yaml; every key optional, see :data:`DEFAULTS`):
+* Configuration (the paper's: models/protocell/evolve.yaml, packaged as :func:`paper_config_path`;
+  every key optional, see :data:`DEFAULTS`):
   population sizes, mutation rate, genome side / codes / proportions, parent alignment,
   evaluation settings (K runs of T cycles, layout, scale, zone, ...), whether survivors are
   re-evaluated with new seeds each generation (``survivor_fitness: reevaluate``, as the
@@ -233,13 +234,20 @@ def rescale_counts(cfg: dict, population: int) -> dict:
     return {**cfg, "population": population, "survivors": s, "children": c, "random": population - s - c}
 
 
+def paper_config_path() -> str:
+    """The packaged paper setting (``cpm evolve`` without CONFIG; ``--print-config`` writes it);
+    :class:`cpm.resources.ResourceError` if the installation lacks it."""
+    from cpm.resources import protocell_file, require
+    return str(require(protocell_file("evolve.yaml"), "the paper's evolution config"))
+
+
 def read_config_file(path: str):
     """The YAML value in ``path`` (None for an empty file); :class:`ConfigError` with the file's
     name (and line) for a missing, unreadable, non-text or non-YAML file."""
     import yaml
     if os.path.isdir(path):
-        raise ConfigError(f"{path}: is a folder, not an evolution config (a YAML file such as "
-                          f"models/protocell/evolve.yaml)")
+        raise ConfigError(f"{path}: is a folder, not an evolution config (a YAML file such as the one "
+                          f"`cpm evolve --print-config` writes)")
     try:
         with open(path, "rb") as f:
             data = f.read()
@@ -252,7 +260,7 @@ def read_config_file(path: str):
     except UnicodeDecodeError as e:
         line = data[:e.start].count(b"\n") + 1
         raise ConfigError(f"{path}:{line}: not UTF-8 text (byte 0x{data[e.start]:02x}); an evolution config is a "
-                          f"YAML text file such as models/protocell/evolve.yaml") from None
+                          f"YAML text file such as the one `cpm evolve --print-config` writes") from None
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as e:

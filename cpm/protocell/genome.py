@@ -45,6 +45,8 @@ from typing import Iterable, Optional, Sequence, Union
 
 import numpy as np
 
+from cpm.resources import protocell_file, require
+
 CELL_DIAMETER = 10                      # µm = pixels; side of one cell's initial square
 CODES = (0, 3, 4, 5)
 LETTER_OF_CODE = {0: "N", 3: "P", 4: "E", 5: "L"}
@@ -167,8 +169,7 @@ def parse_genome(value: GenomeLike, side: Optional[int] = None) -> Genome:
 
 
 # ---------------------------------------------------------------------- named genomes
-GENOMES_YAML = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                            "models", "protocell", "genomes.yaml")
+GENOMES_YAML = str(protocell_file("genomes.yaml"))     # packaged with cpm (cpm.examples/protocell/)
 
 
 @lru_cache(maxsize=4)
@@ -201,6 +202,8 @@ def resolve_genome(value: GenomeLike, path: Optional[str] = None) -> tuple:
     if isinstance(value, str):
         names = named_genomes(path) if os.path.exists(path or GENOMES_YAML) else {}
         key = _norm(value)
+        if not names and path is None and re.search(r"[a-z]{3,}", value, re.I):
+            require(GENOMES_YAML, f"the named genomes, e.g. {value!r}")      # ResourceError
         for n, e in names.items():
             if _norm(n) == key:
                 return e["genome"], n

@@ -41,6 +41,7 @@ from typing import Callable, Iterable, Optional, Sequence
 
 import numpy as np
 
+from cpm.resources import protocell_file
 from cpm.rng import derive_seed
 from cpm.tasks import InlineExecutor, Task, process_pool
 from cpm.tasks import run_tasks as _run
@@ -50,8 +51,7 @@ from .resolution import check_resolution, rescale_model, steppable_params
 from .genome import (DEFAULT_ZONE, Genome, GenomeError, build_layout, check_layout, check_scale, pif_boxes,
                      resolve_genome, zones_grid)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PROJECT_DIR = os.path.join(ROOT, "models", "protocell")
+PROJECT_DIR = str(protocell_file())     # packaged with cpm (cpm/resources.py; models/protocell in the repository)
 PROJECT_FILE = os.path.join(PROJECT_DIR, "protocell.cc3d")
 MODEL_XML = os.path.join(PROJECT_DIR, "Simulation", "protocell.xml")
 STEPPABLES_PY = os.path.join(PROJECT_DIR, "Simulation", "protocellSteppables.py")

@@ -1,5 +1,6 @@
 # The paper's genetic algorithm (Uppington et al. 2023, §3.3; PROTOCELL-MODEL.md "Evolution").
-#   cpm evolve models/protocell/evolve.yaml --out out/evo
+#   cpm evolve --out out/evo   (this setting is packaged with cpm; `cpm evolve --print-config > evolve.yaml`
+#   writes it out to edit, then `cpm evolve evolve.yaml --out out/evo`)
 seed: 1
 population: 32
 survivors: 6            # the best 6 go on unchanged
