@@ -277,7 +277,7 @@ def dask_executor(address: str):
         from dask.distributed import Client, LocalCluster
     except ImportError:
         raise ImportError("a dask scheduler needs dask.distributed, which is not installed: "
-                          "pip install 'cpm[dask]' (or pip install 'dask[distributed]')") from None
+                          "pip install 'cpm-potts[dask]' (or pip install 'dask[distributed]')") from None
     if address == "local":
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
         client = Client(cluster)

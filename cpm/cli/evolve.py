@@ -27,7 +27,8 @@ def add_arguments(p):
     p.add_argument("--resume", metavar="DIR", help="continue the evolution checkpointed in DIR")
     p.add_argument("--plot", metavar="DIR", help="redraw the figures of DIR from its files and exit")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="dask.distributed scheduler address ('local' starts a LocalCluster); needs cpm[dask]")
+                   help="dask.distributed scheduler address ('local' starts a LocalCluster); "
+                        "needs the dask extra: pip install 'cpm-potts[dask]'")
     p.add_argument("--workers", "-j", type=int, default=None, help="worker processes (default: all cores; 1: inline)")
     p.add_argument("--seed", type=int, default=None, help="master seed (overrides the config)")
     p.add_argument("--population", type=int, default=None,

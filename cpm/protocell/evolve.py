@@ -18,7 +18,7 @@
 * Evaluation goes through cpm's task runner (:mod:`cpm.tasks`) on a ``concurrent.futures``
   executor: processes (``--workers N``, default all cores), ``--workers 1`` in this process,
   or a ``dask.distributed`` cluster (``--scheduler ADDRESS``; dask is optional:
-  ``pip install cpm[dask]``).  One evaluation is one task, keyed by :func:`eval_key`.
+  ``pip install "cpm-potts[dask]"``).  One evaluation is one task, keyed by :func:`eval_key`.
 * After every generation ``checkpoint.json`` is replaced atomically: a typed, versioned record
   (:mod:`cpm.protocell.checkpoint`, validated on load) with every generation's population,
   roles, seeds and results, the next population and the generator's ``bit_generator.state``.
