@@ -1,0 +1,27 @@
+"""Named slots of the engine state tuple ``S`` (``Simulation.S``): the one place the layout lives.
+
+Kernel code indexes ``S`` with these names (``S[CI]``, not ``S[3]``).  numba treats a module-level
+int as a compile-time constant, so ``S[CI]`` is the same static tuple access as ``S[3]``;
+cpm/kernels/compose.py resolves the names to positions when it builds each term's state view.
+Never renumber: positions are also the order of ``Simulation.S``.
+"""
+FIELD = 0            # int32[N]        cell id of every site, flat index x + nx*(y + ny*z)
+DIMS = 1             # int64[3]        nx, ny, nz
+PERIODIC = 2         # int64[3]        1 where the axis wraps
+CI = 3               # int64[c, NI]    cell table, integer columns (cpm/cells.py)
+CF = 4               # float64[c, NF]  cell table, float64 columns
+CP = 5               # float32[c, NP]  cell table, float32 columns
+COPY_OFF = 6         # int64[k, 3]     copy (flip) neighbour offsets
+FROZEN = 7           # uint8[types]    1 for frozen cell types
+REV_K = 8            # int64[k]        index of the opposite copy offset
+PAIR_POS = 9         # int[N*k]        boundary sampler: position of (site, offset) in PAIR_LIST, -1 if absent
+PAIR_LIST = 10       # int[N*k]        boundary sampler: the active (site, offset) pairs
+PAIR_COUNT = 11      # int64[1]        boundary sampler: number of active pairs
+SURF_OFF = 12        # int64[m, 3]     surface-tracker neighbour offsets
+COPY_FLAT = 13       # int64[k]        flat copy offsets (valid where interior(x, y, z, COPY_MARGIN))
+COPY_MARGIN = 14     # int64[3]
+SURF_FLAT = 15       # int64[m]        flat surface offsets (valid where interior(x, y, z, SURF_MARGIN))
+SURF_MARGIN = 16     # int64[3]
+N_SLOTS = 17
+
+NAMES = {name: value for name, value in globals().items() if name.isupper() and name != "N_SLOTS"}
