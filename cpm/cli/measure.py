@@ -41,6 +41,8 @@ def add_arguments(p):
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.add_argument("--out", help="write data (measure.json, vectors.csv, tracks.csv) and the two figures here "
                                  "(a new or empty folder, see --overwrite)")
+    p.add_argument("--run-figures", action="store_true",
+                   help="with --out: also a Fig. 4-style picture of each run's trajectory (runs/run_NN.png)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace the measurement already in --out (its files are removed first)")
     p.add_argument("--list", action="store_true", help="list the named genomes and exit")
@@ -71,7 +73,7 @@ def list_named(stream=None) -> int:
     return 0
 
 
-def write_outputs(ev, out: str, genome, title: str, label: str = "") -> list:
+def write_outputs(ev, out: str, genome, title: str, label: str = "", run_figures: bool = False) -> list:
     import numpy as np
     from cpm.protocell import figures
     os.makedirs(out, exist_ok=True)
@@ -97,8 +99,17 @@ def write_outputs(ev, out: str, genome, title: str, label: str = "") -> list:
     f11 = figures.sector_figure(os.path.join(out, "fig11_sector.png"),
                                 [{"vectors": ev.vectors, "label": label, "genome": genome}],
                                 title=f"K = {ev.runs}, T = {ev.cycles}, CompuCell3D {ev.cc3d_version} semantics")
-    return [os.path.join(out, "measure.json"), os.path.join(out, "vectors.csv"), os.path.join(out, "tracks.csv"),
-            f4, f11]
+    files = [os.path.join(out, "measure.json"), os.path.join(out, "vectors.csv"), os.path.join(out, "tracks.csv"),
+             f4, f11]
+    if run_figures:                      # one run each: its trajectory every 400 MCS and its end vector
+        os.makedirs(os.path.join(out, "runs"), exist_ok=True)
+        for j in range(len(ev.vectors)):
+            one = slice(j, j + 1)
+            files.append(figures.vectors_figure(
+                os.path.join(out, "runs", f"run_{j:02d}.png"), ev.vectors[one],
+                ev.tracks[one] if len(ev.tracks) else None, ini[one] if ini is not None else None, genome,
+                title=f"{title} — run {j}", cycles=ev.cycles, layout=ev.layout))
+    return files
 
 
 def main(args) -> int:
@@ -153,7 +164,7 @@ def main(args) -> int:
     from cpm.interrupts import shielded
     try:
         with shielded():
-            files = write_outputs(ev, args.out, genome, title, label)
+            files = write_outputs(ev, args.out, genome, title, label, run_figures=args.run_figures)
     except OSError as e:
         print(f"error: cannot write {args.out}: {e.strerror} ({e.filename}); the result above is complete",
               file=sys.stderr)

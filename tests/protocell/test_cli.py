@@ -32,6 +32,19 @@ def test_measure_text_and_outputs(tmp_path, capsys):
     assert d["cc3d_version"] == "4.8" and len(d["tracks"]) == 2 and d["track_mcs"] == [0, 400]
 
 
+def test_measure_run_figures_one_picture_per_run(tmp_path, capsys):
+    out = tmp_path / "m"
+    rc = main(["measure", "two-cell", "--runs", "2", "--cycles", "1", "--zone", "60", "--jobs", "1",
+               "--out", str(out), "--run-figures", "-q"])
+    assert rc == 0
+    assert sorted(f.name for f in (out / "runs").iterdir()) == ["run_00.png", "run_01.png"]
+    assert all((out / "runs" / f).stat().st_size > 0 for f in ("run_00.png", "run_01.png"))
+    assert not (tmp_path / "n").exists()
+    assert main(["measure", "two-cell", "--runs", "1", "--cycles", "1", "--zone", "60", "--jobs", "1",
+                 "--out", str(tmp_path / "n"), "-q"]) == 0
+    assert not (tmp_path / "n" / "runs").exists()             # only when asked
+
+
 def test_measure_errors(capsys):
     assert main(["measure", "4000050000000000000000009", "--jobs", "1"]) == 2
     assert "invalid symbol" in capsys.readouterr().err
