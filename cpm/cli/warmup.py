@@ -17,25 +17,27 @@ import sys
 import time
 
 _MODEL = """<CompuCell3D>
- <Potts><Dimensions x="8" y="8" z="1"/><Steps>1</Steps><Temperature>10</Temperature>
-  <RandomNumberGenerator>{rng}</RandomNumberGenerator></Potts>
+ <Potts><Dimensions x="8" y="8" z="1"/><Steps>1</Steps><Temperature>10</Temperature></Potts>
  <Plugin Name="CellType"><CellType TypeId="0" TypeName="Medium"/><CellType TypeId="1" TypeName="A"/></Plugin>
  <Plugin Name="Volume"><TargetVolume>4</TargetVolume><LambdaVolume>1</LambdaVolume></Plugin>
 </CompuCell3D>"""
 
-KERNELS = (  # (sampler, random stream, CC3DML generator name, label)
-    ("boundary", "fast", "MersenneTwister", "boundary sampler (xoshiro256**)"),
-    ("exact", "mt", "MersenneTwister", "exact sampler, MersenneTwister (CompuCell3D >= 4.3)"),
-    ("exact", "knuth", "Legacy", "exact sampler, Knuth's generator (Legacy, CompuCell3D < 4.3)"),
+KERNELS = (  # (sampler, random stream, a CompuCell3D version with that stream, label)
+    ("boundary", "fast", "4.8.0", "boundary sampler (xoshiro256**)"),
+    ("exact", "mt", "4.8.0", "exact sampler, MersenneTwister (CompuCell3D >= 4.3)"),
+    ("exact", "knuth", "4.2.4", "exact sampler, Knuth's generator (Legacy, CompuCell3D < 4.3)"),
 )
 
 
 def add_arguments(p):
     p.add_argument("--sampler", choices=("boundary", "exact"), action="append",
                    help="warm only this sampler's kernels (repeatable; default: all)")
+    p.add_argument("--queries", action="store_true",
+                   help="also compile the Python-side queries (Simulation.delta_energy, trace replay's "
+                        "constraint check): what the test suite uses; about doubles the time")
 
 
-def warm_one(sampler: str, rng_name: str):
+def warm_one(sampler: str, version: str, queries: bool = False):
     """Compile (or load) the generic kernel for one (sampler, stream); returns (rng kind, seconds,
     was it compiled before)."""
     import os
@@ -46,7 +48,7 @@ def warm_one(sampler: str, rng_name: str):
     old = os.environ.get("CPM_KERNEL")
     os.environ["CPM_KERNEL"] = "generic"
     try:
-        sim = Simulation(parse_xml_string(_MODEL.format(rng=rng_name)), sampler=sampler, seed=1)
+        sim = Simulation(parse_xml_string(_MODEL), sampler=sampler, seed=1, cc3d_version=version)
     finally:
         if old is None:
             os.environ.pop("CPM_KERNEL", None)
@@ -56,7 +58,7 @@ def warm_one(sampler: str, rng_name: str):
         raise RuntimeError(f"the generic kernel cannot run the warm-up model: {sim.generic_reason}")
     before = compose.is_compiled(sim.K.DIGEST)
     t0 = time.perf_counter()
-    compile_entry_points(sim.K, sampler, sim.S, sim.TP, sim.A, sim.rng_state, sim.term_out, full=True)
+    compile_entry_points(sim.K, sampler, sim.S, sim.TP, sim.A, sim.rng_state, sim.term_out, full=queries)
     compose.mark_compiled(sim.K.DIGEST)
     return sim.rng_kind, time.perf_counter() - t0, before
 
@@ -65,11 +67,11 @@ def main(args) -> int:
     todo = [k for k in KERNELS if not args.sampler or k[0] in args.sampler]
     out = sys.stderr
     t_all = time.perf_counter()
-    for i, (sampler, rng, rng_name, label) in enumerate(todo):
+    for i, (sampler, rng, version, label) in enumerate(todo):
         bar = "#" * i + "." * (len(todo) - i)
         out.write(f"[{bar}] {i + 1}/{len(todo)} {label}: compiling or loading ...\n")
         out.flush()
-        kind, secs, before = warm_one(sampler, rng_name)
+        kind, secs, before = warm_one(sampler, version, args.queries)
         if kind != rng:                              # pragma: no cover (versions.rng_kind changed)
             raise RuntimeError(f"warm-up model for {label} got random stream {kind}")
         out.write(f"    {'loaded (already compiled)' if before else 'compiled'} in {secs:.1f} s\n")

@@ -19,8 +19,9 @@ import numpy as np
 
 
 def compile_entry_points(K, sampler: str, S, TP, A, rng_state, term_out, full: bool = False) -> None:
-    """Compile (or load) ``K``'s entry points for these argument types.  ``full`` also compiles
-    ``evaluate``, ``constraint_value`` and ``rebuild_boundary`` (Python-side queries)."""
+    """Compile (or load) ``K``'s entry points for these argument types (``rebuild_boundary`` too
+    for the boundary sampler).  ``full`` also compiles ``evaluate`` and ``constraint_value``
+    (Python-side queries: ``Simulation.delta_energy``, trace replay)."""
     import numba
     K.set_pixels(np.zeros(0, dtype=np.int64), np.int32(0), S, TP)
     stats = np.zeros(4, dtype=np.int64)
@@ -32,15 +33,15 @@ def compile_entry_points(K, sampler: str, S, TP, A, rng_state, term_out, full: b
     else:
         K.sweep_boundary(0, S, TP, A, state, term_out, stats)
         K.sweeps_boundary(0, 0, 0, S, TP, A, state, term_out, stats)
+    mod = getattr(K, "module", K)
+    ty = numba.typeof
+    if sampler == "boundary":                    # initializers and type changes call it (small)
+        mod.rebuild_boundary.compile((ty(S),))
     if full:
-        mod = getattr(K, "module", K)
         tp = K.packed(TP) if hasattr(K, "packed") else TP
-        ty = numba.typeof
         i8, i4 = numba.int64, numba.int32
         mod.evaluate.compile((i8, i8, i4, i4, ty(S), ty(tp), ty(A), ty(term_out)))
         mod.constraint_value.compile((i8, i4, i4, ty(S), ty(tp)))
-        if sampler == "boundary":
-            mod.rebuild_boundary.compile((ty(S),))
 
 
 def stand_in(obj):

@@ -133,3 +133,11 @@ def test_background_compile_marks_the_specialised_kernel_compiled(monkeypatch, t
     assert {n: len(getattr(sim.K, n).signatures) for n in sigs} == sigs     # stand-ins have the real types
     assert not list(compose._cache_dir().glob(f"k_{digest}.compiling"))
     assert not list(compose._cache_dir().glob(f"k_{digest}.args.pkl"))
+
+
+def test_cpm_warmup_compiles_and_marks_the_generic_kernel(capsys):
+    from cpm.cli import main
+    assert main(["warmup", "--sampler", "boundary"]) == 0
+    out = capsys.readouterr()
+    assert "1 generic kernel(s) ready" in out.out and "boundary sampler" in out.err
+    assert compose.is_compiled(compose.generic_digest("boundary", "fast")[0])
