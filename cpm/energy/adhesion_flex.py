@@ -31,14 +31,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.cells import CLUSTER, TYPE
+from cpm.cells import TYPE
 from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
 # eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
 from cpm.energy.focal_point_plasticity import eval_custom
 from cpm.kernels.jit import hot, term
-from cpm.neighbors import interior, neighbor_at
+from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
+from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
 
 NAME = "AdhesionFlex"
 ERROR_DENSITY = -1000000.0          # CompuCell3D's errorDensity for a missing cell or molecule
@@ -58,35 +59,15 @@ def pair_energy(a, b, D, B, nmol, code, consts, stack):
 
 
 @term
+def pair(a, b, ta, tb, same, k, ci, pp):
+    """pair_energy(a, b) / dist[k]; pp = (D, B, dist, code, consts, stack, nmol[1])."""
+    return pair_energy(a, b, pp[0], pp[1], pp[6][0], pp[3], pp[4], pp[5]) / pp[2][k]
+
+
+@term
 def delta(idx, x, y, z, new, old, S, P):
-    field = S[0]
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
-    D = P[0]
-    B = P[1]
-    off = P[2]
-    dist = P[3]
-    flat = P[4]
-    inner = interior(x, y, z, P[5], dims)
-    code = P[6]
-    consts = P[7]
-    stack = P[8]
-    nmol = P[9][0]
-    cn = ci[new, CLUSTER]
-    co = ci[old, CLUSTER]
-    e = 0.0
-    for k in range(off.shape[0]):
-        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
-        if q < 0:
-            continue
-        s = field[q]
-        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
-        if s != old and (cs != co or cs == 0):
-            e -= pair_energy(old, s, D, B, nmol, code, consts, stack) / dist[k]
-        if s != new and (cs != cn or cs == 0):
-            e += pair_energy(new, s, D, B, nmol, code, consts, stack) / dist[k]
-    return e
+    return pair_delta(idx, x, y, z, new, old, S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[2], P[4], P[5],
+                      OTHER_CLUSTERS, pair, (P[0], P[1], P[3], P[6], P[7], P[8], P[9]))
 
 
 def _program(formula: str, variables=("Molecule1", "Molecule2")):

@@ -7,76 +7,93 @@ two real cells with equal clusterId (compartments) — they do not interact.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
-
-from cpm.kernels.jit import hot, term
 
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.base import neighbor_pairs
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
+from cpm.kernels.jit import term
+from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
+from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
+from cpm.neighbors import flat_table, offsets as neighbor_offsets
 
 NAME = "Contact"
 
 
 @term
+def pair(a, b, ta, tb, same, k, ci, pp):
+    """J(τa, τb) · w[k]; pp = (J, w)."""
+    return pp[0][ta, tb] * pp[1][k]
+
+
+@term
 def delta(idx, x, y, z, new, old, S, P):
-    field = S[0]
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
-    J = P[0]
-    off = P[1]
-    w = P[2]
-    flat = P[3]
-    inner = interior(x, y, z, P[4], dims)
-    tn = ci[new, TYPE]
-    to = ci[old, TYPE]
-    cn = ci[new, CLUSTER]
-    co = ci[old, CLUSTER]
-    e = 0.0
-    for k in range(off.shape[0]):
-        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
-        if q < 0:
-            continue
-        s = field[q]
-        ts = ci[s, TYPE]
-        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
-        if s != old and (cs != co or cs == 0):
-            e -= J[to, ts] * w[k]
-        if s != new and (cs != cn or cs == 0):
-            e += J[tn, ts] * w[k]
-    return e
+    return pair_delta(idx, x, y, z, new, old, S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[1], P[3], P[4],
+                      OTHER_CLUSTERS, pair, (P[0], P[2]))
+
+
+def type_table(energies, n_types: int) -> np.ndarray:
+    """Symmetric float64[n_types, n_types] from {(a, b): J}; unlisted pairs 0."""
+    J = np.zeros((n_types, n_types), dtype=np.float64)
+    for (a, b), v in energies.items():
+        J[a, b] = v
+        J[b, a] = v
+    return J
+
+
+def set_type_energy(sim, table: np.ndarray, typeName1, typeName2, energy) -> None:
+    """CompuCell3D's ``setContactEnergy(typeName1, typeName2, energy)``: table[a, b] = table[b, a]."""
+    ids = sim.type_ids
+    for n in (typeName1, typeName2):
+        if n not in ids:
+            raise ValueError(f"setContactEnergy: unknown cell type {n!r} (types: {', '.join(ids)})")
+    a, b = ids[typeName1], ids[typeName2]
+    table[a, b] = float(energy)
+    table[b, a] = float(energy)
+
+
+def cluster_pairs(sim, off):
+    """Ordered neighbour pairs (a, b, offset row) of the lattice and a mask: distinct cells of one cluster."""
+    lat = sim.lattice
+    a, b, k = neighbor_pairs(lat.field, lat.dims, lat.periodic_arr, off)
+    ci = sim.cells.ci
+    same = (a != b) & (a != 0) & (b != 0) & (ci[a, CLUSTER] == ci[b, CLUSTER])
+    return a, b, k, same
 
 
 class ContactTerm:
+    """Contact, and the base of the type-table terms (ContactInternal, ContactCompartment):
+    P = (J, off, w) + flat_table(off) unless ``_pack`` says otherwise."""
     name = NAME
 
-    def __init__(self, params, n_types: int, column: str = NAME):
+    def __init__(self, params, n_types: int, column: str | None = None):
         self.params = params
         self.n_types = n_types
-        self.column = column
+        self.column = column or self.name
+
+    def _neighbourhood(self, sim):
+        """(offsets, weights): 1, or 1/distance with WeightEnergyByDistance."""
+        off = neighbor_offsets(self.params.neighbor_order, sim.lattice.dims).astype(np.int64)
+        w = np.ones(len(off))
+        if getattr(self.params, "weight_by_distance", False):
+            w = 1.0 / np.sqrt((off.astype(np.float64) ** 2).sum(axis=1))
+        return off, w
+
+    def _pack(self, sim) -> tuple:
+        off, w = self._neighbourhood(sim)
+        return (type_table(self.params.energies, self.n_types), off, w) + flat_table(off, sim.lattice.dims)
 
     def kernel(self, sim) -> TermKernel:
-        p = self.params
-        J = np.zeros((self.n_types, self.n_types), dtype=np.float64)
-        for (a, b), v in p.energies.items():
-            J[a, b] = v
-            J[b, a] = v
-        off = neighbor_offsets(p.neighbor_order, sim.lattice.dims).astype(np.int64)
-        w = np.ones(len(off))
-        if p.weight_by_distance:
-            w = 1.0 / np.sqrt((off.astype(np.float64) ** 2).sum(axis=1))
-        self.P = (J, off, w) + flat_table(off, sim.lattice.dims)
-        return TermKernel(self.column, __name__, "delta", self.P, total=self.total, owner=self)
+        self.P = self._pack(sim)
+        return TermKernel(self.column, type(self).__module__, "delta", self.P, total=self.total, owner=self)
+
+    @staticmethod
+    def _counted(a, b, same):
+        """The ordered neighbour pairs the term counts (Contact: distinct cells, not one cluster)."""
+        return (a != b) & ~same
 
     def total(self, sim) -> float:
         J, off, w = self.P[:3]
-        lat = sim.lattice
-        a, b, k = neighbor_pairs(lat.field, lat.dims, lat.periodic_arr, off)
+        a, b, k, same = cluster_pairs(sim, off)
         ci = sim.cells.ci
-        m = a != b
-        same_cluster = (a != 0) & (b != 0) & (ci[a, CLUSTER] == ci[b, CLUSTER])
-        m &= ~same_cluster
-        e = J[ci[a[m], TYPE], ci[b[m], TYPE]] * w[k[m]]
-        return float(e.sum() / 2.0)      # each unordered pair seen from both ends
+        m = self._counted(a, b, same)
+        return float((J[ci[a[m], TYPE], ci[b[m], TYPE]] * w[k[m]]).sum() / 2.0)   # unordered pairs seen twice

@@ -17,14 +17,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.cells import CLUSTER, TYPE
+from cpm.cells import TYPE
+from cpm.energy.contact import set_type_energy
 from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
 # eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
 from cpm.energy.focal_point_plasticity import eval_custom
 from cpm.kernels.jit import hot, term
-from cpm.neighbors import interior, neighbor_at
+from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
+from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
 
 NAME = "ContactLocalProduct"
 LINEAR, QUADRATIC, MIN, CUSTOM = 0, 1, 2, 3
@@ -57,36 +59,15 @@ def pair_energy(a, b, ci, jv, K, cfg, offset, code, consts, stack):
 
 
 @term
+def pair(a, b, ta, tb, same, k, ci, pp):
+    """pair_energy(a, b) / dist[k]; pp = (jv, K, dist, cfg, offset[1], code, consts, stack)."""
+    return pair_energy(a, b, ci, pp[0], pp[1], pp[3], pp[4][0], pp[5], pp[6], pp[7]) / pp[2][k]
+
+
+@term
 def delta(idx, x, y, z, new, old, S, P):
-    field = S[0]
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
-    jv = P[0]
-    K = P[1]
-    off = P[2]
-    dist = P[3]
-    flat = P[4]
-    inner = interior(x, y, z, P[5], dims)
-    cfg = P[6]
-    offset = P[7][0]
-    code = P[8]
-    consts = P[9]
-    stack = P[10]
-    cn = ci[new, CLUSTER]
-    co = ci[old, CLUSTER]
-    e = 0.0
-    for k in range(off.shape[0]):
-        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
-        if q < 0:
-            continue
-        s = field[q]
-        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
-        if s != old and (cs != co or cs == 0):
-            e -= pair_energy(old, s, ci, jv, K, cfg, offset, code, consts, stack) / dist[k]
-        if s != new and (cs != cn or cs == 0):
-            e += pair_energy(new, s, ci, jv, K, cfg, offset, code, consts, stack) / dist[k]
-    return e
+    return pair_delta(idx, x, y, z, new, old, S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[2], P[4], P[5],
+                      OTHER_CLUSTERS, pair, (P[0], P[1], P[3], P[6], P[7], P[8], P[9], P[10]))
 
 
 class ContactLocalProductTerm(VectorContactTerm):
@@ -174,13 +155,7 @@ class ContactLocalProductPlugin:
 
     def setContactEnergy(self, typeName1, typeName2, energy):
         """Sets the specificity K of two types (by name), symmetrically."""
-        ids = self._t.sim.type_ids
-        for n in (typeName1, typeName2):
-            if n not in ids:
-                raise ValueError(f"setContactEnergy: unknown cell type {n!r} (types: {', '.join(ids)})")
-        a, b = ids[typeName1], ids[typeName2]
-        self._t.K[a, b] = float(energy)
-        self._t.K[b, a] = float(energy)
+        set_type_energy(self._t.sim, self._t.K, typeName1, typeName2, energy)
 
     def getContactProductDataAccessorPtr(self):
         return DataAccessor(self._t, ContactLocalProductData)

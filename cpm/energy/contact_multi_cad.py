@@ -17,10 +17,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from cpm.cells import CLUSTER, TYPE
+from cpm.cells import TYPE
+from cpm.energy.contact import set_type_energy
 from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm
 from cpm.kernels.jit import hot, term
-from cpm.neighbors import interior, neighbor_at
+from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
+from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
 
 NAME = "ContactMultiCad"
 
@@ -40,34 +42,15 @@ def pair_energy(a, b, ci, jv, E, Sp, ncad, offset):
 
 
 @term
+def pair(a, b, ta, tb, same, k, ci, pp):
+    """pair_energy(a, b) / dist[k]; pp = (jv, E, Sp, dist, ncad[1], offset[1])."""
+    return pair_energy(a, b, ci, pp[0], pp[1], pp[2], pp[4][0], pp[5][0]) / pp[3][k]
+
+
+@term
 def delta(idx, x, y, z, new, old, S, P):
-    field = S[0]
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
-    jv = P[0]
-    E = P[1]
-    Sp = P[2]
-    off = P[3]
-    dist = P[4]
-    flat = P[5]
-    inner = interior(x, y, z, P[6], dims)
-    ncad = P[7][0]
-    offset = P[8][0]
-    cn = ci[new, CLUSTER]
-    co = ci[old, CLUSTER]
-    e = 0.0
-    for k in range(off.shape[0]):
-        q = neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per)
-        if q < 0:
-            continue
-        s = field[q]
-        cs = ci[s, CLUSTER]      # Medium's row holds cluster 0, cells >= 1: same cluster ⟺ cs == c != 0
-        if s != old and (cs != co or cs == 0):
-            e -= pair_energy(old, s, ci, jv, E, Sp, ncad, offset) / dist[k]
-        if s != new and (cs != cn or cs == 0):
-            e += pair_energy(new, s, ci, jv, E, Sp, ncad, offset) / dist[k]
-    return e
+    return pair_delta(idx, x, y, z, new, old, S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[3], P[5], P[6],
+                      OTHER_CLUSTERS, pair, (P[0], P[1], P[2], P[4], P[7], P[8]))
 
 
 class ContactMultiCadTerm(VectorContactTerm):
@@ -120,13 +103,7 @@ class ContactMultiCadPlugin:
 
     def setContactEnergy(self, typeName1, typeName2, energy):
         """Sets the type contact energy E of two types (by name), symmetrically."""
-        ids = self._t.sim.type_ids
-        for n in (typeName1, typeName2):
-            if n not in ids:
-                raise ValueError(f"setContactEnergy: unknown cell type {n!r} (types: {', '.join(ids)})")
-        a, b = ids[typeName1], ids[typeName2]
-        self._t.E[a, b] = float(energy)
-        self._t.E[b, a] = float(energy)
+        set_type_energy(self._t.sim, self._t.E, typeName1, typeName2, energy)
 
     def getCadherinNames(self):
         """cpm extension: the cadherin names in index order (sorted, as CompuCell3D orders them)."""
