@@ -38,6 +38,7 @@ import numpy as np
 from cpm.cells import CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
 from cpm.kernels.jit import hot
+from cpm.kernels.state import CF, CI, DIMS
 
 NAME = "Chemotaxis"
 FORMULAS = ("SimpleChemotaxisFormula", "SaturationChemotaxisFormula", "SaturationLinearChemotaxisFormula",
@@ -122,9 +123,9 @@ def value(fl, ti, i, j, cell, row, cs, ct, conc, ci, cf, dims, NX, NY, store_com
 
 @hot
 def delta(idx, x, y, z, src, new, old, S, P):
-    dims = S[1]
-    ci = S[3]
-    cf = S[4]
+    dims = S[DIMS]
+    ci = S[CI]
+    cf = S[CF]
     conc = P[0]
     ent = P[1]
     geo = P[2]

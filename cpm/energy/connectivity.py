@@ -25,6 +25,7 @@ import numpy as np
 from cpm.kernels.jit import hot, term
 
 from cpm.kernels.compose import TermKernel
+from cpm.kernels.state import DIMS, FIELD, PERIODIC
 from cpm.neighbors import flat_table, interior, neighbor_at
 from cpm.neighbors import offsets as neighbor_offsets
 
@@ -56,9 +57,9 @@ def violates(idx, x, y, z, new, old, S, P):
     Away from the lattice edges (``interior``) neighbours are idx + a flat offset, else
     ``neighbor_index`` (-1 outside a NoFlux lattice: skipped in rule 1, the origin's cell in
     the ring)."""
-    field = S[0]
-    dims = S[1]
-    per = S[2]
+    field = S[FIELD]
+    dims = S[DIMS]
+    per = S[PERIODIC]
     ring = P[1]
     first = P[2]
     ring_flat = P[3]

@@ -38,6 +38,7 @@ from cpm.kernels.jit import hot
 
 from cpm.cells import CONN_ON, TYPE, VOLUME
 from cpm.kernels.compose import TermKernel
+from cpm.kernels.state import CI, COPY_OFF, DIMS, FIELD, PERIODIC
 from cpm.neighbors import neighbor_index
 from cpm.neighbors import offsets as neighbor_offsets
 
@@ -60,9 +61,9 @@ def _next_stamp(P):
 def bfs_count(start, cell, skip, S, first, mark, queue, stamp):
     """Pixels reached from ``start`` through 1st-order neighbours owned by ``cell`` (never
     entering ``skip``), ``start`` included."""
-    field = S[0]
-    dims = S[1]
-    per = S[2]
+    field = S[FIELD]
+    dims = S[DIMS]
+    per = S[PERIODIC]
     nx = dims[0]
     ny = dims[1]
     mark[start] = stamp
@@ -95,9 +96,9 @@ def _subject(c, ci, by_type):
 
 @hot
 def _first_neighbor_of(idx, cell, S, offs):
-    field = S[0]
-    dims = S[1]
-    per = S[2]
+    field = S[FIELD]
+    dims = S[DIMS]
+    per = S[PERIODIC]
     nx = dims[0]
     ny = dims[1]
     x = idx % nx
@@ -115,13 +116,13 @@ def _first_neighbor_of(idx, cell, S, offs):
 def _fragmented(cell, seed, S, P):
     stamp = _next_stamp(P)
     n = bfs_count(seed, cell, -1, S, P[2], P[3], P[4], stamp)
-    return n != S[3][cell, VOLUME]
+    return n != S[CI][cell, VOLUME]
 
 
 @hot
 def constraint_legacy(idx, new, old, S, P):
-    ci = S[3]
-    field = S[0]
+    ci = S[CI]
+    field = S[FIELD]
     by_type = P[0]
     g = P[1]
     first = P[2]
@@ -140,7 +141,7 @@ def constraint_legacy(idx, new, old, S, P):
             old_frag = _fragmented(old, idx, S, P)
         if sub_new:
             # CompuCell3D starts from the copy source; any pixel of new gives the same answer
-            seed = _first_neighbor_of(idx, new, S, S[6])
+            seed = _first_neighbor_of(idx, new, S, S[COPY_OFF])
             if seed < 0:
                 for p in range(field.shape[0]):
                     if field[p] == new:
@@ -170,9 +171,9 @@ def constraint_legacy(idx, new, old, S, P):
 @hot
 def local_connected(idx, cell, add_pt, S, first, local):
     """CompuCell3D's ``check_local_connectivity`` (FastAlgorithm)."""
-    field = S[0]
-    dims = S[1]
-    per = S[2]
+    field = S[FIELD]
+    dims = S[DIMS]
+    per = S[PERIODIC]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
@@ -227,7 +228,7 @@ def local_connected(idx, cell, add_pt, S, first, local):
 
 @hot
 def constraint_fast(idx, new, old, S, P):
-    ci = S[3]
+    ci = S[CI]
     by_type = P[0]
     first = P[2]
     local = P[6]

@@ -33,6 +33,7 @@ from cpm.kernels.jit import OPTIONS, hot
 
 from cpm.cells import LAMBDA_VEC_X, TYPE, VOLUME, XCM
 from cpm.kernels.compose import TermKernel
+from cpm.kernels.state import CF, CI, CP, DIMS, FIELD
 from cpm.neighbors import neighbor_index
 
 NAME = "ExternalPotential"
@@ -91,10 +92,10 @@ def _lambda_of(c, ci, cp, P):
 
 @hot
 def delta_pixel(idx, x, y, z, new, old, S, P):
-    field = S[0]
-    dims = S[1]
-    ci = S[3]
-    cp = S[5]
+    field = S[FIELD]
+    dims = S[DIMS]
+    ci = S[CI]
+    cp = S[CP]
     off = P[4]
     nx = dims[0]
     ny = dims[1]
@@ -170,9 +171,9 @@ def _inv_diff(a, b, n):
 @hot
 def _com_shift(c, inc, x, y, z, S):
     """(ΔCOMx, ΔCOMy, ΔCOMz) of cell c gaining (inc = 1) or losing (inc = −1) (x, y, z)."""
-    ci = S[3]
-    cf = S[4]
-    dims = S[1]
+    ci = S[CI]
+    cf = S[CF]
+    dims = S[DIMS]
     V = np.float64(ci[c, VOLUME])
     cx = cf[c, XCM]
     cy = cf[c, XCM + 1]
@@ -193,8 +194,8 @@ def _com_shift(c, inc, x, y, z, S):
 
 @hot
 def delta_com(idx, x, y, z, new, old, S, P):
-    ci = S[3]
-    cp = S[5]
+    ci = S[CI]
+    cp = S[CP]
     e = 0.0
     if old != 0:
         lx, ly, lz, use = _lambda_of(old, ci, cp, P)

@@ -50,6 +50,7 @@ from numba import njit
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
 from cpm.kernels.jit import OPTIONS, hot
+from cpm.kernels.state import CF, CI, DIMS, FIELD, PERIODIC
 from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
 from cpm.rng import fast_integer, fast_new
 
@@ -435,10 +436,10 @@ def _try_junction(P, S, x, y, z, new, kind):
     the first qualifying position of a uniformly random permutation is a uniformly random
     qualifying position, so one draw (and only when two different cells qualify) gives the
     same distribution as the full shuffle."""
-    field = S[0]
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
+    field = S[FIELD]
+    dims = S[DIMS]
+    per = S[PERIODIC]
+    ci = S[CI]
     cfg = P[0]
     li = P[2]
     head = P[5]
@@ -504,10 +505,10 @@ def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
     (bx..) / (ax..): X's COM before / after (float32); other_b / other_a: the float32 COMs
     of the other cell of the copy (its id in [3]).  λ, L0: the link's own values with
     <Local/> and for anchors, else the table at [type(partner)][type(X)]."""
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
-    cf = S[4]
+    dims = S[DIMS]
+    per = S[PERIODIC]
+    ci = S[CI]
+    cf = S[CF]
     cfg = P[0]
     li = P[2]
     lf = P[3]
@@ -588,7 +589,7 @@ def delta(idx, x, y, z, new, old, S, P):
         for kind in (K_INT, K_REG):
             p = _try_junction(P, S, x, y, z, new, kind)
             if p >= 0:
-                ci = S[3]
+                ci = S[CI]
                 st[S_JKIND] = kind
                 st[S_JIDX] = idx
                 st[S_JNEW] = new
@@ -599,9 +600,9 @@ def delta(idx, x, y, z, new, old, S, P):
     has_n = new != 0 and (head[new, 0] >= 0 or head[new, 1] >= 0 or head[new, 2] >= 0)
     if not has_o and not has_n:
         return 0.0
-    dims = S[1]
-    ci = S[3]
-    cf = S[4]
+    dims = S[DIMS]
+    ci = S[CI]
+    cf = S[CF]
     # COMs before / after (float32), CompuCell3D's arithmetic
     ob = (np.float32(0.0), np.float32(0.0), np.float32(0.0), np.int64(-1))
     oa = ob
@@ -647,10 +648,10 @@ def delta(idx, x, y, z, new, old, S, P):
 def _break_one(P, S, X):
     """Delete X's first anchor beyond int(maxDistance), else its first such regular link;
     independently its first such internal link (post-copy COMs in double)."""
-    dims = S[1]
-    per = S[2]
-    ci = S[3]
-    cf = S[4]
+    dims = S[DIMS]
+    per = S[PERIODIC]
+    ci = S[CI]
+    cf = S[CF]
     li = P[2]
     lf = P[3]
     head = P[5]
@@ -698,7 +699,7 @@ def _imax(v):
 @hot
 def after(idx, x, y, z, new, old, S, P):
     st = P[1]
-    ci = S[3]
+    ci = S[CI]
     jk = st[S_JKIND]
     match = jk >= 0 and st[S_JIDX] == idx and st[S_JNEW] == new
     st[S_JKIND] = -1

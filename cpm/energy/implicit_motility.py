@@ -41,18 +41,19 @@ from cpm.cells import ALIVE, BIAS_VEC_X, BIAS_VEC_Y, BIAS_VEC_Z, LAMBDA_MOTILITY
 from cpm.energy.external_potential import _com_shift
 from cpm.kernels.compose import TermKernel
 from cpm.kernels.jit import OPTIONS, hot
+from cpm.kernels.state import CF, CI
 
 NAME = "ImplicitMotility"
 BY_TYPE, BY_CELL = 0, 1
 
-# State slots this module's functions read, its own and _com_shift's (compose.state_view passes
-# only the slots named in this source): S[1] dims (in _com_shift), S[3] ci, S[4] cf.
+# The state view (compose.state_view) passes the slots read here and by _com_shift (the lattice
+# dimensions): compose.slots_read follows the jitted helpers a term module calls.
 
 
 @hot
 def _push(c, inc, x, y, z, S, lam):
     """λ · (unit centroid step of c gaining (inc = 1) or losing (inc = −1) (x, y, z)) · b_c."""
-    cf = S[4]
+    cf = S[CF]
     dx, dy, dz = _com_shift(c, inc, x, y, z, S)
     norm = math.sqrt(dx * dx + dy * dy + dz * dz)
     if norm != 0:
@@ -71,8 +72,8 @@ def _lambda(c, ci, cf, P):
 
 @hot
 def delta(idx, x, y, z, new, old, S, P):
-    ci = S[3]
-    cf = S[4]
+    ci = S[CI]
+    cf = S[CF]
     e = 0.0
     if old != 0:
         e -= _push(old, -1, x, y, z, S, _lambda(old, ci, cf, P))

@@ -53,6 +53,7 @@ from cpm.kernels.jit import hot, term
 
 from cpm.cells import (LEN_LAMBDA, LEN_MINOR, LEN_TARGET, SX, SXX, SXY, SXZ, SYZ, TYPE, VOLUME)
 from cpm.kernels.compose import TermKernel
+from cpm.kernels.state import CF, CI
 
 NAME = "LengthConstraint"
 XY, XZ, YZ, D3 = 0, 1, 2, 3
@@ -189,8 +190,8 @@ def _side_2d(c, dv, pa, pb, ci, cf, T, a, b, cross, f32):
 
 @term
 def delta_2d(idx, x, y, z, new, old, S, P):
-    ci = S[3]
-    cf = S[4]
+    ci = S[CI]
+    cf = S[CF]
     T = P[0]
     g = P[1]
     a = g[1]
@@ -215,8 +216,8 @@ def track_cc3d_tensor(idx, x, y, z, new, old, S, P):
     """``after`` hook: CompuCell3D's MomentOfInertia watcher, operation for operation, on the
     term's own double tensor ``P[2]`` (iXX, iYY, iZZ, iXY, iXZ, iYZ), from the post-copy volume
     and CenterOfMass numerators.  Its rounding decides float32 ties in the old formula."""
-    ci = S[3]
-    cf = S[4]
+    ci = S[CI]
+    cf = S[CF]
     It = P[2]
     px = np.float64(x)
     py = np.float64(y)
@@ -308,8 +309,8 @@ def _side_2d_cc3d(c, gain, pa, pb, ci, cf, T, It, a, b, cross):
 
 @term
 def delta_2d_cc3d(idx, x, y, z, new, old, S, P):
-    ci = S[3]
-    cf = S[4]
+    ci = S[CI]
+    cf = S[CF]
     T = P[0]
     g = P[1]
     It = P[2]
@@ -372,8 +373,8 @@ def _side_3d(c, dv, px, py, pz, ci, cf, T):
 
 @hot
 def delta_3d(idx, x, y, z, new, old, S, P):
-    ci = S[3]
-    cf = S[4]
+    ci = S[CI]
+    cf = S[CF]
     T = P[0]
     e = 0.0
     px = np.float64(x)

@@ -2,8 +2,8 @@
 
 S(c) is the SurfaceTracker count of (own pixel, foreign valid neighbour) pairs at the
 tracker's neighbour order (default 1); s is ScaleSurface.  Modes as Volume.  For the
-copy tgt: old → new, over valid q in N_s(tgt):
-ΔS_new = Σ(+1 if σq ≠ new else −1), ΔS_old = Σ(+1 if σq == old else −1), and
+copy tgt: old → new, (ΔS_new, ΔS_old) = ``cpm.trackers.surface.surface_change`` (the rule the
+write path applies, written once), and
 ΔE = λ[(s(S+ΔS) − |T|)² − (sS − |T|)²] per side, in double precision.
 """
 from __future__ import annotations
@@ -15,35 +15,11 @@ from cpm.kernels.jit import hot, term
 
 from cpm.cells import LAMBDA_SURFACE, SURFACE, TARGET_SURFACE, TYPE
 from cpm.kernels.compose import TermKernel
-from cpm.neighbors import interior, neighbor_index
+from cpm.kernels.state import CI, CP
+from cpm.trackers.surface import surface_change
 from cpm.energy.base import surfaces_from_lattice
 
 NAME = "Surface"
-
-
-@hot
-def _dsurf(x, y, z, new, old, S):
-    field = S[0]
-    dims = S[1]
-    per = S[2]
-    so = S[12]
-    sf = S[15]
-    inner = interior(x, y, z, S[16], dims)
-    dsn = 0
-    dso = 0
-    idx = x + dims[0] * (y + dims[1] * z)
-    for k in range(so.shape[0]):
-        if inner:
-            q = idx + sf[k]
-        else:
-            q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], dims[0], dims[1], dims[2],
-                               per[0], per[1], per[2])
-            if q < 0:
-                continue
-        s = field[q]
-        dsn += 1 if s != new else -1
-        dso += 1 if s == old else -1
-    return dsn, dso
 
 
 @hot
@@ -54,9 +30,9 @@ def _side(lam, S0, dS, target, scale):
 
 @term
 def delta_global(idx, x, y, z, new, old, S, P):
-    ci = S[3]
+    ci = S[CI]
     g = P[0]
-    dsn, dso = _dsurf(x, y, z, new, old, S)
+    dsn, dso = surface_change(idx, x, y, z, new, old, S)
     e = 0.0
     if new != 0:
         e += _side(g[1], ci[new, SURFACE], dsn, g[0], g[2])
@@ -67,11 +43,11 @@ def delta_global(idx, x, y, z, new, old, S, P):
 
 @term
 def delta_by_type(idx, x, y, z, new, old, S, P):
-    ci = S[3]
+    ci = S[CI]
     g = P[0]
     ts = P[1]
     ls = P[2]
-    dsn, dso = _dsurf(x, y, z, new, old, S)
+    dsn, dso = surface_change(idx, x, y, z, new, old, S)
     e = 0.0
     if new != 0:
         t = ci[new, TYPE]
@@ -84,10 +60,10 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
 
 @term
 def delta_by_cell(idx, x, y, z, new, old, S, P):
-    ci = S[3]
-    cp = S[5]
+    ci = S[CI]
+    cp = S[CP]
     g = P[0]
-    dsn, dso = _dsurf(x, y, z, new, old, S)
+    dsn, dso = surface_change(idx, x, y, z, new, old, S)
     e = 0.0
     if new != 0:
         e += _side(np.float64(cp[new, LAMBDA_SURFACE]), ci[new, SURFACE], dsn,

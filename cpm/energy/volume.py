@@ -14,13 +14,14 @@ from cpm.kernels.jit import hot, term
 
 from cpm.cells import LAMBDA_VOLUME, TARGET_VOLUME, TYPE, VOLUME
 from cpm.kernels.compose import TermKernel
+from cpm.kernels.state import CI, CP
 
 NAME = "Volume"
 
 
 @term
 def delta_global(idx, x, y, z, new, old, S, P):
-    ci = S[3]
+    ci = S[CI]
     tv = P[0][0]
     lv = P[0][1]
     e = 0.0
@@ -33,7 +34,7 @@ def delta_global(idx, x, y, z, new, old, S, P):
 
 @term
 def delta_by_type(idx, x, y, z, new, old, S, P):
-    ci = S[3]
+    ci = S[CI]
     tv = P[0]
     lv = P[1]
     e = 0.0
@@ -49,8 +50,8 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
 @term
 def delta_by_cell(idx, x, y, z, new, old, S, P):
     # float32 arithmetic, as CompuCell3D's per-cell branch (float targetVolume, lambdaVolume)
-    ci = S[3]
-    cp = S[5]
+    ci = S[CI]
+    cp = S[CP]
     one = np.float32(1.0)
     two = np.float32(2.0)
     e = 0.0

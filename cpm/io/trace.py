@@ -21,6 +21,8 @@ from typing import Optional
 
 import numpy as np
 
+from cpm.kernels.state import CF, CI
+
 FIXED = ["change_pixel_x", "change_pixel_y", "change_pixel_z",
          "neighbor_change_pixel_x", "neighbor_change_pixel_y", "neighbor_change_pixel_z",
          "motility", "pixel_copy_accepted", "acceptance_function_probability"]
@@ -190,7 +192,7 @@ def replay(sim, trace: Trace, energy_tol: dict[str, float] | None = None,
         problems = []
         if missing_cols:
             dE += float(sum(row[c] for c in missing_cols))
-            T = K.effective_temperature(np.int32(new), np.int32(old), S[3], S[4], A)
+            T = K.effective_temperature(np.int32(new), np.int32(old), S[CI], S[CF], A)
             P = K.acceptance(dE, T, A)
         for name, i in ours.items():
             if name not in col:

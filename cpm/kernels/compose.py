@@ -18,17 +18,22 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import inspect
+import io
 import os
 import re
 import sys
+import textwrap
 import threading
+import tokenize
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Optional
 
-from cpm.kernels import metropolis
+from cpm.kernels import metropolis, state
+from cpm.kernels.jit import OPTIONS
 
-JIT_OPTIONS = "cache=True, nogil=True, error_model='numpy', boundscheck=False"
+# cpm.kernels.jit.OPTIONS as the generated modules' decorator arguments
+JIT_OPTIONS = ", ".join(f"{k}={v!r}" for k, v in OPTIONS.items())
 
 _RNG_FUNCS = {
     # kind: (module, integer, ratio, geometric or None)
@@ -109,23 +114,103 @@ def _module_source(dotted: str) -> str:
     return Path(spec.origin).read_text()
 
 
-_SLOT = re.compile(r"\bS\[(\d+)\]")
-_ANY_S = re.compile(r"\bS\[")
+_SLOT = re.compile(r"\bS \[ ([A-Za-z_]\w*|\d+) \]")   # S[NAME] (cpm.kernels.state) or S[int], tokens spaced
+_ANY_S = re.compile(r"\bS \[")
+_SLOT_NAME = {v: k for k, v in state.NAMES.items()}
+_NOT_CODE = {tokenize.COMMENT, tokenize.STRING, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT,
+             tokenize.ENCODING, tokenize.ENDMARKER} | {getattr(tokenize, n) for n in ("FSTRING_START", "FSTRING_MIDDLE",
+                                                                                   "FSTRING_END") if hasattr(tokenize, n)}
+
+
+def _code_tokens(src: str) -> str:
+    """``src`` without comments and string literals (docstrings), one space between tokens."""
+    toks = tokenize.generate_tokens(io.StringIO(textwrap.dedent(src)).readline)
+    return " ".join(t.string for t in toks if t.type not in _NOT_CODE)
+
+
+def _slots_in(src: str) -> Optional[set]:
+    """Positions of ``S`` read in the code of ``src`` (``S[CI]``, or an integer literal); None when
+    ``S`` is indexed by anything else (a variable, a slice, a name that is not a slot)."""
+    code = _code_tokens(src)
+    found = _SLOT.findall(code)
+    if len(found) != len(_ANY_S.findall(code)):
+        return None
+    out = set()
+    for tok in found:
+        if tok.isdigit():
+            out.add(int(tok))
+        elif tok in state.NAMES:
+            out.add(state.NAMES[tok])
+        else:
+            return None
+    return out
+
+
+def _callee_slots(fn, module: str, seen: set) -> Optional[set]:
+    """Slots read by the jitted function ``fn`` of another module and by the jitted functions
+    it calls (its globals, ``mod.fn`` attributes included), transitively; None as _slots_in."""
+    py = getattr(fn, "py_func", None)
+    if py is None or id(py) in seen:
+        return set()
+    seen.add(id(py))
+    out = set()
+    if py.__module__ != module:          # the term module's own source is scanned whole
+        try:
+            got = _slots_in(inspect.getsource(py))
+        except (OSError, TypeError):
+            return None
+        if got is None:
+            return None
+        out |= got
+    g = py.__globals__
+    names = py.__code__.co_names
+    for name in names:
+        obj = g.get(name)
+        callees = [obj]
+        if inspect.ismodule(obj):
+            callees = [getattr(obj, n, None) for n in names]
+        for c in callees:
+            if getattr(c, "py_func", None) is not None:
+                got = _callee_slots(c, module, seen)
+                if got is None:
+                    return None
+                out |= got
+    return out
+
+
+def slots_read(module: str) -> Optional[set]:
+    """Positions of ``S`` that a term module's functions can read: ``S[NAME]`` in its source,
+    and in the source of every jitted function of another module they call (a helper such as
+    ``cpm.trackers.surface.surface_change``); None when some code indexes ``S`` otherwise."""
+    used = _slots_in(_module_source(module))
+    if used is None:
+        return None
+    mod = importlib.import_module(module)
+    seen: set = set()
+    for v in list(vars(mod).values()):
+        if getattr(v, "py_func", None) is not None:
+            got = _callee_slots(v, module, seen)
+            if got is None:
+                return None
+            used |= got
+    return used
 
 
 def state_view(module: str) -> str:
     """The state tuple a term module's functions are called with: ``S`` itself, or a tuple of
-    the same positions holding only the slots the module reads (``S[i]`` in its source) and
-    ``()`` elsewhere.  numba passes tuples by value, so every call would otherwise copy all
-    seventeen array structs (about 40 machine words) onto the stack: measured as the largest
-    single cost of the sweep loop.  A slot read but not passed is an indexing error at
-    compile time, never a wrong value."""
-    src = _module_source(module)
-    used = {int(m) for m in _SLOT.findall(src)}
-    if not used or len(_ANY_S.findall(src)) != len(_SLOT.findall(src)):
-        return "S"                      # S indexed by a name somewhere: pass it whole
+    the same positions holding only the slots the module reads (``slots_read``) and ``()``
+    elsewhere, written with the slot names (``(S[FIELD], (), (), S[CI],)``).  numba passes tuples
+    by value, so every call would otherwise copy all seventeen array structs (about 40 machine
+    words) onto the stack: measured as the largest single cost of the sweep loop.  A slot read
+    but not passed is an indexing error at compile time, never a wrong value: the view has
+    ``()`` or nothing at every other position."""
+    used = slots_read(module)
+    if used is None:
+        return "S"                      # S indexed by a variable somewhere: pass it whole
+    if not used:
+        return "()"                     # reads no slot (CellOrientation)
     top = max(used)
-    return "(" + ", ".join(f"S[{j}]" if j in used else "()" for j in range(top + 1)) + ",)"
+    return "(" + ", ".join(f"S[{_SLOT_NAME[j]}]" if j in used else "()" for j in range(top + 1)) + ",)"
 
 
 def _header(rng: str) -> list[str]:
@@ -137,7 +222,9 @@ def _header(rng: str) -> list[str]:
         "from cpm.neighbors import neighbor_index, interior",
         "from cpm.trackers.center_of_mass import com_gain, com_lose",
         "from cpm.trackers.inertia import inertia_change",
+        "from cpm.trackers.surface import surface_change",
         "from cpm.kernels.jit import unmanaged",
+        "from cpm.kernels.state import " + ", ".join(state.NAMES),
     ]
     mod, fint, fratio, fgeo = _RNG_FUNCS[rng]
     lines.append(f"from {mod} import {fint} as rng_integer, {fratio} as rng_ratio")
@@ -184,19 +271,19 @@ def _set_pixel_lines(trackers, sampler: str, after_lines: list[str]) -> list[str
         return [f"{ind}if t_{name}:"] + [ind + "    " + ln for ln in lines]
 
     b = ["def set_pixel(idx, new, S, TP):",
-         "    nx = S[1][0]",
-         "    ny = S[1][1]",
+         "    nx = S[DIMS][0]",
+         "    ny = S[DIMS][1]",
          "    set_pixel_at(idx, idx % nx, (idx // nx) % ny, idx // (nx * ny), new, S, TP)",
          "",
          "def set_pixel_at(idx, x, y, z, new, S, TP):",
-         "    field = S[0]",
+         "    field = S[FIELD]",
          "    old = field[idx]",
          "    if old == new:",
          "        return",
-         "    dims = S[1]",
-         "    per = S[2]",
-         "    ci = S[3]",
-         "    cf = S[4]",
+         "    dims = S[DIMS]",
+         "    per = S[PERIODIC]",
+         "    ci = S[CI]",
+         "    cf = S[CF]",
          "    nx = dims[0]",
          "    ny = dims[1]",
          "    nz = dims[2]"]
@@ -207,22 +294,7 @@ def _set_pixel_lines(trackers, sampler: str, after_lines: list[str]) -> list[str
               "    t_inertia = flags[3] != 0",
               "    dsn = 0",
               "    dso = 0"]
-    b += block("surface", [
-        "so = S[12]",
-        "sf = S[15]",
-        "inner = interior(x, y, z, S[16], dims)",
-        "dsn = 0",
-        "dso = 0",
-        "for k in range(so.shape[0]):",
-        "    if inner:",
-        "        q = idx + sf[k]",
-        "    else:",
-        "        q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], nx, ny, nz, per[0], per[1], per[2])",
-        "        if q < 0:",
-        "            continue",
-        "    s = field[q]",
-        "    dsn += 1 if s != new else -1",
-        "    dso += 1 if s == old else -1"])
+    b += block("surface", ["dsn, dso = surface_change(idx, x, y, z, new, old, S)"])
     b += ["    field[idx] = new",
           "    if new != 0:",
           "        ci[new, VOLUME] += 1"]
@@ -423,7 +495,7 @@ def _detach_expr(obj, expr: str) -> str:
 def _detach_source(tp) -> list[str]:
     return [
         "def _detach_S(S):",
-        "    return (" + ", ".join(f"unmanaged(S[{i}])" for i in range(17)) + ")",
+        "    return (" + ", ".join(f"unmanaged(S[{_SLOT_NAME[i]}])" for i in range(state.N_SLOTS)) + ")",
         "",
         "def _detach_TP(TP):",
         f"    return {_detach_expr(tp, 'TP')}",
@@ -460,7 +532,8 @@ def _fingerprint(modules) -> str:
     h.update(os.environ.get("CPM_INLINE", "").encode())
     h.update(os.environ.get("CPM_INLINE_TERMS", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
-            "cpm.trackers.inertia", "cpm.kernels.metropolis", "cpm.kernels.compose", "cpm.kernels.rawarray"}
+            "cpm.trackers.inertia", "cpm.trackers.surface", "cpm.kernels.metropolis", "cpm.kernels.compose",
+            "cpm.kernels.rawarray", "cpm.kernels.state"}
     for m in modules:
         _jit_deps(getattr(m, "module", m), deps)
     for d in sorted(deps):

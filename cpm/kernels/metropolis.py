@@ -16,17 +16,9 @@ generates for one set of declared terms, which defines:
 - ``rng_integer(state, a, b)``, ``rng_ratio(state)`` (and ``rng_geometric_lq(state, p, log1p(-p))``) → the
   random stream chosen at generation time (CompuCell3D's MT19937 or Knuth for the
   exact sampler, xoshiro for the boundary sampler);
-- the layout constants of ``S`` (engine state tuple) below.
+- the slot names of the engine state tuple ``S`` (``cpm.kernels.state``: ``S[FIELD]``,
+  ``S[CI]``, ``S[PAIR_LIST]``, ...; the layout and each slot's type are listed there).
 
-Engine state tuple S (fixed layout):
-    0 field int32[N]      1 dims int64[3]      2 periodic int64[3]
-    3 ci int64[c,NI]      4 cf float64[c,NF]   5 cp float32[c,NP]
-    6 copy_off int64[k,3] 7 frozen uint8[types]
-    8 rev_k int64[k] (index of the opposite offset)
-    9 pair_pos int[N·k]  10 pair_list int[N·k]  11 pair_count int64[1]   (boundary sampler)
-    12 surf_off int64[m,3]
-    13 copy_flat int64[k]  14 copy_margin int64[3]  15 surf_flat int64[m]  16 surf_margin int64[3]
-       (flat offsets, valid where ``interior(x, y, z, margin, dims)``; cpm.neighbors.flat_table)
 Public entry points (``sweep_exact``, ``sweep_boundary``, ``set_pixels``,
 ``rebuild_boundary``, ``evaluate``, ``constraint_value``) are generated wrappers around the
 ``_``-prefixed functions below that first replace every array by an unmanaged view
@@ -38,7 +30,8 @@ temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
 # delta_energy, constraint_energy, has_constraint, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric_lq, log1p,
-# neighbor_index, interior, exp, inf, TYPE, FLUCT
+# neighbor_index, interior, exp, inf, TYPE, FLUCT, and the slot names of cpm.kernels.state
+# (the generated header imports all of them; numba reads each as a compile-time constant).
 
 
 def cell_temperature(c, ci, cf, temp_by_type, t_global):
@@ -93,14 +86,14 @@ def acceptance(dE, T, A):
 
 def copy_target(x, y, z, k, S):
     """(flat index, x, y, z) of the k-th copy neighbour of (x, y, z); index -1 outside a NoFlux axis."""
-    dims = S[1]
-    off = S[6]
+    dims = S[DIMS]
+    off = S[COPY_OFF]
     tx = x + off[k, 0]
     ty = y + off[k, 1]
     tz = z + off[k, 2]
     nx = dims[0]
     ny = dims[1]
-    per = S[2]
+    per = S[PERIODIC]
     nz = dims[2]
     if tx < 0 or tx >= nx:
         if per[0] == 0:
@@ -120,13 +113,13 @@ def copy_target(x, y, z, k, S):
 def evaluate_at(tgt, x, y, z, src, new, old, S, TP, A, out):
     """ΔE, T and P of copying ``new`` (from site ``src``) onto ``tgt`` = (x, y, z) (currently ``old``)."""
     dE = delta_energy(tgt, x, y, z, src, new, old, S, TP, out)
-    T = effective_temperature(new, old, S[3], S[4], A)
+    T = effective_temperature(new, old, S[CI], S[CF], A)
     return dE, T, acceptance(dE, T, A)
 
 
 def _evaluate(tgt, src, new, old, S, TP, A, out):
     """``evaluate_at`` for a flat index (Python callers: replay, tests)."""
-    dims = S[1]
+    dims = S[DIMS]
     nx = dims[0]
     ny = dims[1]
     return evaluate_at(tgt, tgt % nx, (tgt // nx) % ny, tgt // (nx * ny), src, new, old, S, TP, A, out)
@@ -142,11 +135,11 @@ def _sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
     the caller can flush it and resume at the returned attempt number.
     stats: int64[4] += (accepted, energy evaluations, trace rows written, 0).
     """
-    field = S[0]
-    dims = S[1]
-    ci = S[3]
-    frozen = S[7]
-    nk = S[6].shape[0]
+    field = S[FIELD]
+    dims = S[DIMS]
+    ci = S[CI]
+    frozen = S[FROZEN]
+    nk = S[COPY_OFF].shape[0]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
@@ -216,13 +209,13 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     recomputed after every copy.  Same Markov chain in distribution as ``sweep_exact``.
     stats: int64[4] += (accepted, energy evaluations, 0, active attempts).
     """
-    field = S[0]
-    nk = S[6].shape[0]
-    blist = S[10]
-    bsize = S[11]
+    field = S[FIELD]
+    nk = S[COPY_OFF].shape[0]
+    blist = S[PAIR_LIST]
+    bsize = S[PAIR_COUNT]
     n_pairs = field.shape[0] * nk
-    nx = S[1][0]
-    ny = S[1][1]
+    nx = S[DIMS][0]
+    ny = S[DIMS][1]
     nxy = nx * ny
     remaining = n_attempts
     last_nb = -1
@@ -287,9 +280,9 @@ def _set_pixels(indices, new, S, TP):
 
 def pair_active(src, tgt, S):
     """A copy attempt src → tgt can change the lattice: different cells, neither frozen."""
-    field = S[0]
-    ci = S[3]
-    frozen = S[7]
+    field = S[FIELD]
+    ci = S[CI]
+    frozen = S[FROZEN]
     a = field[src]
     b = field[tgt]
     if a == b:
@@ -303,13 +296,13 @@ def pair_active(src, tgt, S):
 
 def _rebuild_boundary(S):
     """Recompute the active-pair set from scratch (after loading a state or changing types)."""
-    field = S[0]
-    off = S[6]
-    dims = S[1]
-    per = S[2]
-    pos = S[9]
-    blist = S[10]
-    bsize = S[11]
+    field = S[FIELD]
+    off = S[COPY_OFF]
+    dims = S[DIMS]
+    per = S[PERIODIC]
+    pos = S[PAIR_POS]
+    blist = S[PAIR_LIST]
+    bsize = S[PAIR_COUNT]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
@@ -332,13 +325,13 @@ def _rebuild_boundary(S):
 
 def boundary_update(idx, x, y, z, S):
     """Active pairs after site idx changed: its own nk pairs and the reverse pair of each neighbour."""
-    off = S[6]
-    dims = S[1]
-    per = S[2]
-    rev = S[8]
+    off = S[COPY_OFF]
+    dims = S[DIMS]
+    per = S[PERIODIC]
+    rev = S[REV_K]
     nk = off.shape[0]
-    flat = S[13]
-    inner = interior(x, y, z, S[14], dims)
+    flat = S[COPY_FLAT]
+    inner = interior(x, y, z, S[COPY_MARGIN], dims)
     for k in range(nk):
         if inner:
             q = idx + flat[k]
@@ -353,9 +346,9 @@ def boundary_update(idx, x, y, z, S):
 
 def pair_membership(e, active, S):
     """O(1) insert into / remove from the active-pair list (swap with the last entry)."""
-    pos = S[9]
-    blist = S[10]
-    bsize = S[11]
+    pos = S[PAIR_POS]
+    blist = S[PAIR_LIST]
+    bsize = S[PAIR_COUNT]
     p = pos[e]
     if active:
         if p < 0:

@@ -1,9 +1,14 @@
 """Named slots of the engine state tuple ``S`` (``Simulation.S``): the one place the layout lives.
 
-Kernel code indexes ``S`` with these names (``S[CI]``, not ``S[3]``).  numba treats a module-level
-int as a compile-time constant, so ``S[CI]`` is the same static tuple access as ``S[3]``;
-cpm/kernels/compose.py resolves the names to positions when it builds each term's state view.
-Never renumber: positions are also the order of ``Simulation.S``.
+Kernel code indexes ``S`` with these names (``S[CI]``), never by number.  numba treats a
+module-level int as a compile-time constant, so ``S[CI]`` is the same static tuple access as the
+literal position (the state views passed to terms are heterogeneous tuples, which numba can
+index only with a constant: a kernel that compiles proves it).  cpm/kernels/compose.py resolves
+the names a term module's code reads (``compose.slots_read``) to build its state view, and the
+generated kernel modules import every name below.  ``tests/unit/test_state_slots.py`` checks that
+``Simulation.S`` has this length and order and that no numbered index is left in cpm/.
+Never renumber: positions are also the order of ``Simulation.S``; a new slot goes at the end
+(raise ``N_SLOTS``, append it to ``Simulation.S``; the generated ``_detach_S`` follows ``N_SLOTS``).
 """
 FIELD = 0            # int32[N]        cell id of every site, flat index x + nx*(y + ny*z)
 DIMS = 1             # int64[3]        nx, ny, nz

@@ -43,7 +43,7 @@ from cpm.model.diffusion import NTYPES, field_substeps, type_tables as _type_tab
 from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE
 from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
 
-OPT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+from cpm.kernels.jit import OPTIONS as OPT
 FLT_EPS = np.float32(np.finfo(np.float32).eps)
 # CompuCell3D's BoundaryConditionSpecifier: plane kinds and the indicator values
 K_PERIODIC, K_VALUE, K_DERIVATIVE = 0, 1, 2
@@ -303,7 +303,7 @@ def secrete_on_contact(c, field, ci, has_row, has, val, off, per, nx, ny, nz):
                         c[p] = cur + val[t, u]
 
 
-@njit(nogil=True, error_model="numpy", boundscheck=False)      # not cached: it calls FPP's eval_custom,
+@njit(**{**OPT, "cache": False})                            # not cached: it calls FPP's eval_custom,
 def fill_expression(c, code, consts, stack, nx, ny, nz):      # whose edits numba's cache would not see
     """InitialConcentrationExpression: muParser's double value at (x, y, z), stored as float."""
     NX = nx + 2

@@ -14,6 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
+from cpm.kernels.jit import OPTIONS as OPT
 from cpm.model import expr as _law
 
 OP_CONST, OP_VAR, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_F1, OP_F2 = range(10)
@@ -26,8 +27,6 @@ assert (_law.OP_CONST, _law.OP_VAR, _law.OP_NEG, _law.OP_F1, _law.OP_AVG, _law.O
 assert _law.FUNC1 == ("sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh", "acosh",
                       "atanh", "log2", "log10", "log", "ln", "exp", "sqrt", "sign", "rint", "abs")
 assert _law.FUNC2 == ("atan2",)
-
-OPT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
 
 @njit(**OPT)

@@ -40,7 +40,7 @@ from cpm.pde.diffusion_fe import (FLT_EPS, K_PERIODIC, DiffusionSolverFE, _Field
 from cpm.model.expr import compile_vars, is_zero
 from cpm.pde.expr import eval_vars
 
-OPT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+from cpm.kernels.jit import OPTIONS as OPT
 BUILTINS = ("CellType", "x", "y", "z")
 
 

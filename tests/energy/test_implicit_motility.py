@@ -287,5 +287,5 @@ def test_gate_and_steering_reuse_the_kernel():
 
 def test_state_view_passes_the_slots_com_shift_reads():
     view = state_view("cpm.energy.implicit_motility")
-    for slot in ("S[1]", "S[3]", "S[4]"):
+    for slot in ("S[DIMS]", "S[CI]", "S[CF]"):
         assert slot in view
