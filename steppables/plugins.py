@@ -49,6 +49,7 @@ PLUGIN_ATTRIBUTES: dict[str, tuple[str, ...]] = {
     "ContactOrientation": ("contact_orientation_plugin", "contactOrientationPlugin"),
     "ContactLocalProduct": ("contact_local_product_plugin", "contactLocalProductPlugin"),
     "ContactMultiCad": ("contact_multi_cad_plugin", "contactMultiCadPlugin"),
+    "ContactLocalFlex": ("contact_local_flex_plugin", "contactLocalFlexPlugin"),
     "LengthConstraint": ("length_constraint_plugin", "lengthConstraintPlugin",
                          "length_constraint_local_flex_plugin", "lengthConstraintLocalFlexPlugin"),
     "ConnectivityGlobal": ("connectivity_global_plugin", "connectivityGlobalPlugin"),

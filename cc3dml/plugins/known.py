@@ -21,7 +21,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "ClusterSurface": "ClusterSurface",
     "ClusterSurfaceTracker": "ClusterSurfaceTracker",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
-    "ContactLocalFlex": "ContactLocalFlex",
     "ContactOrientation": "ContactOrientation",
     "ConvergentExtension": "ConvergentExtension",
     "Curvature": "Curvature",

@@ -33,6 +33,7 @@ MODULES: tuple[str, ...] = (
     "adhesion_flex",
     "contact_local_product",
     "contact_multi_cad",
+    "contact_local_flex",
     "implicit_motility",
     "bias_vector_steppable",
 )

@@ -52,6 +52,11 @@ def _contact_multi_cad(p, sim):
     return ContactMultiCadTerm(p.params, sim, column=p.xml_name or "ContactMultiCad")
 
 
+def _contact_local_flex(p, sim):
+    from cpm.energy.contact_local_flex import ContactLocalFlexTerm
+    return ContactLocalFlexTerm(p.params, sim, column=p.xml_name or "ContactLocalFlex")
+
+
 def _length_constraint(p, sim):
     from cpm.energy.length_constraint import NAME, LengthConstraintTerm
     column = p.xml_name if p.xml_name == "LengthConstraintLocalFlex" else NAME
@@ -107,6 +112,7 @@ TERMS = {
     "AdhesionFlex": _adhesion_flex,
     "ContactLocalProduct": _contact_local_product,
     "ContactMultiCad": _contact_multi_cad,
+    "ContactLocalFlex": _contact_local_flex,
 }
 
 

@@ -88,6 +88,9 @@ SLOTS: tuple[Slot, ...] = (
          ((F4, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 1), (F8, 1), (I8, 2), (F8, 1), (F8, 1))),
     Slot(_E + "contact_multi_cad", "delta",
          ((F4, 2), (F8, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 1), (F8, 1))),
+    Slot(_E + "contact_local_flex", "delta",
+         ((I8, 2), (F8, 2), (I8, 1), (I8, 2), (I8, 2), (I8, 1), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 2),
+          (I8, 1), (I8, 1), (I8, 1)), after="after"),
 )
 
 _BY_KEY = {s.key: i for i, s in enumerate(SLOTS)}

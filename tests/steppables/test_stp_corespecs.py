@@ -603,7 +603,7 @@ DEMO_EXPECTED = {
     "SortingDemo": None,
     "AdhesionDemo": None,
     "ElongationDemo": None,
-    "ContactInternalDemo": ["ContactLocalFlex"],
+    "ContactInternalDemo": None,
     "CurvatureDemo": ["Curvature"],
     "ChemotaxisDemo": ["ReactionDiffusionSolverFE FluctuationCompensator"],
     "SteadyStateSolverDemo": ["SteadyStateDiffusionSolver2D"],
