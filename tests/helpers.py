@@ -76,3 +76,22 @@ def fill_random_cells(sim, n_cells=8, seed=0, block=3, clusters=False):
         sim.cells.cp[c, 1] = rs.uniform(0.5, 3)     # lambdaVolume
         sim.cells.cp[c, 2] = rs.uniform(8, 20)      # targetSurface
         sim.cells.cp[c, 3] = rs.uniform(0.5, 3)     # lambdaSurface
+
+
+def random_copy(sim, rs):
+    """A random copy attempt as CompuCell3D draws one: a source site, then one of the copy offsets;
+    returns (source, target) sites, or None when the target falls off a non-periodic edge."""
+    nx, ny, nz = sim.lattice.dims
+    src = int(rs.randint(sim.lattice.n_sites))
+    x, y, z = (int(v) for v in sim.lattice.coords(src))
+    offs = sim.copy_offsets
+    dx, dy, dz = offs[rs.randint(len(offs))]
+    q = []
+    for c, d, N, per in zip((x, y, z), (dx, dy, dz), (nx, ny, nz), sim.lattice.periodic_arr):
+        c2 = c + int(d)
+        if per:
+            c2 %= N
+        elif not 0 <= c2 < N:
+            return None
+        q.append(c2)
+    return src, int(sim.lattice.index(*q))

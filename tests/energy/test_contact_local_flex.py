@@ -20,7 +20,7 @@ from cpm.model.spec import ContactParams, PluginSpec
 from cpm.neighbors import offsets as neighbor_offsets
 from cpm.simulation import Simulation
 from tests.energy.test_delta_matches_total import GEOMS, _check
-from tests.helpers import _random_table, fill_random_cells, make_model, volume
+from tests.helpers import _random_table, fill_random_cells, make_model, random_copy, volume
 
 GEOM_IDS = [f"{'3D' if g[0][2] > 1 else '2D'}-{'-'.join(b[0] for b in g[1])}" for g in GEOMS]
 
@@ -111,24 +111,12 @@ def test_entries_follow_cc3d_update_rule_and_delta_uses_them(geom):
     for c in ids:
         assert {(c, n) for n, _ in term.entries(c)} == {k for k in model if k[0] == c}
     Jt = term.Jt
-    nx, ny, nz = sim.lattice.dims
-    offs = sim.copy_offsets
     done = 0
     while done < 120:
-        src = int(rs.randint(sim.lattice.n_sites))
-        x, y, z = (int(v) for v in sim.lattice.coords(src))
-        dx, dy, dz = offs[rs.randint(len(offs))]
-        q = []
-        for c, d, N, per in zip((x, y, z), (dx, dy, dz), (nx, ny, nz), sim.lattice.periodic_arr):
-            c2 = c + int(d)
-            if per:
-                c2 %= N
-            elif not 0 <= c2 < N:
-                break
-            q.append(c2)
-        if len(q) < 3:
+        pair = random_copy(sim, rs)
+        if pair is None:
             continue
-        tgt = int(sim.lattice.index(*q))
+        src, tgt = pair
         new, old = int(sim.lattice.field[src]), int(sim.lattice.field[tgt])
         if new == old:
             continue

@@ -133,7 +133,7 @@ def test_relative_steppable_import_and_script_namespace(tmp_path):
     main = textwrap.dedent('''
         from .ProbeSteppables import Probe      # relative: resolved as CompuCell3D's importer does
         assert __name__ == "cc3d.CompuCellSetup.sim_runner"
-        assert join("a", "b") == "a/b" and dirname("/x/y") == "/x"   # os.path's names, as in sim_runner
+        assert join("a", "b") == "a/b" and dirname("x/y") == "x"   # os.path's names, as in sim_runner
         CompuCellSetup.register_steppable(steppable=Probe(frequency=2))   # CompuCellSetup given, as CC3D
         sys.stdout.write("")
         CompuCellSetup.run()
