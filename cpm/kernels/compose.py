@@ -15,6 +15,7 @@ so changing a value never recompiles.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import inspect
@@ -196,6 +197,7 @@ def slots_read(module: str) -> Optional[set]:
     return used
 
 
+@functools.lru_cache(maxsize=None)    # tokenising the sources costs ~0.3 s per term set: once per process
 def state_view(module: str) -> str:
     """The state tuple a term module's functions are called with: ``S`` itself, or a tuple of
     the same positions holding only the slots the module reads (``slots_read``) and ``()``
