@@ -39,3 +39,14 @@ def scene(name):
 def specialised_kernels(monkeypatch):
     """Simulations built in this test get the kernel specialised to their terms."""
     monkeypatch.setenv("CPM_KERNEL", "specialised")
+
+
+def model_path(p: str) -> str:
+    """A model of the checkout (``models/...``) or, written ``@<scene folder>/<file>``, of the shared
+    conformance scenes (skipped with the reason when they are not there)."""
+    if p.startswith("@"):
+        f = CONFORMANCE / p[1:]
+        if not f.exists():
+            pytest.skip(f"conformance scene not found at {f}")
+        return str(f)
+    return str(ROOT / p)

@@ -7,7 +7,7 @@ import pytest
 
 from cpm.kernels import compose, generic
 from cpm.simulation import Simulation
-from tests.conftest import CONFORMANCE, ROOT
+from tests.conftest import model_path
 from tests.helpers import contact, make_model, volume
 
 SCENES = [
@@ -20,15 +20,6 @@ SCENES = [
     ("@chemotaxis_by_cell_id_test_run/chemotaxis_by_cell_id.cc3d", "boundary", 5, 20),
     ("@elongationTest3D_test_run/elongationTest3D.cc3d", "exact", 5, 3),
 ]
-
-
-def _path(p):
-    if p.startswith("@"):
-        d = CONFORMANCE / p[1:]
-        if not d.exists():
-            pytest.skip(f"conformance scene not found at {d}")
-        return str(d)
-    return str(ROOT / p)
 
 
 def _run(path, sampler, seed, mcs, kind, monkeypatch):
@@ -44,7 +35,7 @@ def _run(path, sampler, seed, mcs, kind, monkeypatch):
 
 @pytest.mark.parametrize("model,sampler,seed,mcs", SCENES, ids=lambda v: str(v).split("/")[-1])
 def test_generic_and_specialised_kernels_give_identical_runs(model, sampler, seed, mcs, monkeypatch, tmp_path):
-    path = _path(model)
+    path = model_path(model)
     monkeypatch.chdir(tmp_path)
     a_sim, a = _run(path, sampler, seed, mcs, "generic", monkeypatch)
     b_sim, b = _run(path, sampler, seed, mcs, "specialised", monkeypatch)
@@ -58,7 +49,7 @@ def test_generic_and_specialised_kernels_give_identical_runs(model, sampler, see
 def test_every_term_of_these_scenes_has_a_generic_slot():
     from cc3dml.parse import load_model
     for model, sampler, _, _ in SCENES:
-        sim = Simulation(load_model(_path(model)), sampler=sampler, seed=1)
+        sim = Simulation(load_model(model_path(model)), sampler=sampler, seed=1)
         plan, why = generic.pack_plan(sim.term_kernels, sim.trackers)
         assert plan is not None, (model, why)
         assert [generic.SLOTS[i].key for i in plan.slots] == [tk.key for tk in sim.term_kernels]

@@ -20,7 +20,7 @@ import sys
 import numpy as np
 import pytest
 
-from tests.conftest import CONFORMANCE, ROOT
+from tests.conftest import ROOT, model_path
 
 LATTICE = {
     # name: (model path, sampler, seed, MCS, accepted, digest)
@@ -37,15 +37,6 @@ LATTICE = {
 }
 
 
-def _path(p):
-    if p.startswith("@"):
-        f = CONFORMANCE / p[1:]
-        if not f.exists():
-            pytest.skip(f"conformance scene not found at {f}")
-        return str(f)
-    return str(ROOT / p)
-
-
 def state_digest(sim) -> str:
     h = hashlib.sha256(np.ascontiguousarray(sim.lattice.field).tobytes())
     ids = sim.cells.alive_ids()
@@ -58,7 +49,7 @@ def state_digest(sim) -> str:
 def test_fixed_seed_run_is_unchanged(name):
     from cpm import api
     path, sampler, seed, mcs, accepted, digest = LATTICE[name]
-    sim = api.simulation(_path(path), sampler=sampler, seed=seed)
+    sim = api.simulation(model_path(path), sampler=sampler, seed=seed)
     acc = sum(sim.sweep().accepted for _ in range(mcs))
     assert (acc, state_digest(sim)) == (accepted, digest)
 
