@@ -136,12 +136,26 @@ def summarize(vectors, cycles: int) -> Metrics:
                    max_distance_um=float(d.max()) if len(d) else float("nan"))
 
 
+def fraction_within(vectors, half_width_deg: float = 30.0) -> float:
+    """Fraction of the runs that moved whose direction lies within ±``half_width_deg`` of the mean
+    direction: a robust measure of straightness beside σ (one run going another way moves it by
+    1/K, however far off it goes)."""
+    a = angles_deg(vectors)
+    m = mean_direction_deg(vectors)
+    if not len(a) or not math.isfinite(m):
+        return float("nan")
+    off = np.abs((a - m + 180.0) % 360.0 - 180.0)
+    return float((off <= half_width_deg).mean())
+
+
 # ---------------------------------------------------------------------- confidence intervals
 STATISTICS = {
     "D_um": mean_distance,
     "sigma_deg": sigma_plain,
     "sigma_branch_deg": sigma_branch,
     "sigma_circular_deg": sigma_circular,
+    "within_30_deg": fraction_within,
+    "mean_direction_deg": mean_direction_deg,
 }
 
 
@@ -186,3 +200,74 @@ def compare_samples(a, b, n_perm: int = 4000, seed: int = 0) -> dict:
         out[name] = {"mean_a": float(fa.mean()), "mean_b": float(fb.mean()), "diff": float(fa.mean() - fb.mean()),
                      "p_value": (cnt + 1) / (n_perm + 1)}
     return out
+
+
+# ---------------------------------------------------------------------- sampling distributions
+def _stat(statistic):
+    return STATISTICS[statistic] if isinstance(statistic, str) else statistic
+
+
+def resampled(vectors, k: int, statistic="sigma_deg", n: int = 4000, seed: int = 0) -> np.ndarray:
+    """The sampling distribution of ``statistic`` over samples of ``k`` runs drawn (with
+    replacement) from a pool of runs: what a study of K = ``k`` runs of this model would report.
+    Non-finite values (a sample with no moved run) are dropped."""
+    v = _vectors(vectors)
+    if not len(v):
+        return np.zeros(0)
+    f = _stat(statistic)
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, len(v), size=(int(n), int(k)))
+    vals = np.array([f(v[i]) for i in idx], dtype=np.float64)
+    return vals[np.isfinite(vals)]
+
+
+def where_falls(value: float, distribution) -> dict:
+    """Where ``value`` falls in a sampled distribution: its percentile (0-100, ties counted half)
+    and the two-sided p = 2·min(P(X <= value), P(X >= value)), capped at 1."""
+    d = np.asarray(distribution, dtype=np.float64)
+    if not len(d) or not math.isfinite(value):
+        return {"percentile": float("nan"), "p_two_sided": float("nan"), "n": int(len(d))}
+    below = float((d < value).mean())
+    at = float((d == value).mean())
+    le, ge = below + at, 1.0 - below
+    return {"percentile": 100.0 * (below + 0.5 * at), "p_two_sided": min(1.0, 2.0 * min(le, ge)),
+            "n": int(len(d)), "median": float(np.median(d)),
+            "central_95": [float(x) for x in np.percentile(d, [2.5, 97.5])]}
+
+
+def reference_test(vectors, n_ref: int, value_ref: float, statistic="D_um", n: int = 4000, seed: int = 0,
+                   alpha: float = 0.05) -> dict:
+    """Two-sample test of a reference study known only by its statistic ``value_ref`` over
+    ``n_ref`` runs (e.g. CompuCell3D's published figures) against our pool of runs.
+
+    H0: the reference's runs come from our distribution.  The null distribution of
+    stat(reference) − stat(ours) is simulated by drawing both samples (sizes ``n_ref`` and the
+    pool's) from our pool; p is two-sided.  The reference's spread is thus taken to be ours (its
+    runs are not available).  Power: with SE the null's standard deviation (normal
+    approximation), ``mdd_80`` = (z_{1-alpha/2} + z_0.8)·SE is the difference detected with 80 %
+    probability, ``power_at_observed`` the probability of detecting a true difference the size
+    of the observed one."""
+    v = _vectors(vectors)
+    f = _stat(statistic)
+    ours = f(v)
+    rng = np.random.default_rng(seed)
+    a = rng.integers(0, len(v), size=(int(n), int(n_ref)))
+    b = rng.integers(0, len(v), size=(int(n), len(v)))
+    null = np.array([f(v[i]) - f(v[j]) for i, j in zip(a, b)], dtype=np.float64)
+    null = null[np.isfinite(null)]
+    diff = float(value_ref - ours)
+    se = float(np.std(null, ddof=1)) if len(null) > 1 else float("nan")
+    # the null keeps the small-sample bias of σ (sizes n_ref and the pool's differ): not centred
+    p = float(min(1.0, 2.0 * min((null <= diff).mean(), (null >= diff).mean()))) if len(null) else float("nan")
+    from statistics import NormalDist
+    z = NormalDist().inv_cdf(1 - alpha / 2)
+    z80 = NormalDist().inv_cdf(0.8)
+    if se > 0:
+        r = abs(diff) / se
+        power = NormalDist().cdf(r - z) + NormalDist().cdf(-r - z)
+    else:
+        power = float("nan")
+    return {"statistic": statistic if isinstance(statistic, str) else getattr(statistic, "__name__", "stat"),
+            "ours": float(ours), "n_ours": int(len(v)), "reference": float(value_ref), "n_ref": int(n_ref),
+            "difference": diff, "se": se, "z": diff / se if se > 0 else float("nan"), "p_two_sided": p,
+            "mdd_80": (z + z80) * se, "power_at_observed": power, "alpha": alpha}

@@ -67,3 +67,7 @@ genomes:
     quarter_turns: 3
     expected_direction_deg: -90
     paper: {D_um_min: 44.0, sigma_deg_max: 15.7}
+  evolved-4-mirror:
+    genome: "0053544455444554445534555"
+    description: "evolved-4 reflected top<->bottom (lattice y -> -y: position j of each row -> 4 - j); it must travel in the mirrored direction (mean direction negated, the same D and sigma). The hand-crafted genomes are their own top-bottom mirror images (every row a palindrome), so this asymmetric genome, which travels off the mirror axis (about -90 deg), is the chirality test"
+    mirror_of: evolved-4
