@@ -84,6 +84,9 @@ def add_arguments(p):
                    help="skip the exact-sampler count of accepted connectivity-violating copies")
     p.add_argument("--fresh", action="store_true", help="ignore cached rows in DIR/rows/")
     p.add_argument("--report-only", action="store_true", help="rewrite report.md and the figures from the cache")
+    p.add_argument("--pool", metavar="PATH",
+                   help="a directionality study's output (its JSON, or a folder holding directionality.json, e.g. "
+                        "docs/data): rows it covers are judged on its large pools instead of their own K runs")
 
 
 # ---------------------------------------------------------------------- computing rows
@@ -247,6 +250,10 @@ def _fmt_ci(x, ci, nd=1):
     return f"{x:.{nd}f} [{ci[0]:.{nd}f}, {ci[1]:.{nd}f}]"
 
 
+def _fmt_p(p):
+    return "—" if p is None or (isinstance(p, float) and math.isnan(p)) else f"{p:.3f}"
+
+
 def _paper_text(p, scale_D=1.0):
     if not p:
         return "—", "—"
@@ -313,11 +320,76 @@ def _check(value, ci, p, kind, scale=1.0):
     return True, ""
 
 
-def verdict(row: Row, d: dict, quick_scale: float, other: Optional[dict] = None) -> dict:
+PAPER_K = 10                      # the paper's runs per row
+IMPROBABLE = 0.01                 # "not consistent": the paper's K = 10 value has p < this under our model
+MIN_POOL = 40                     # a study pool smaller than this is not used (the row's own runs are)
+
+
+def sampling_check(pool, p: dict, kind: str, scale: float = 1.0, n: int = 4000, seed: int = 7) -> dict:
+    """Where the paper's value falls in the sampling distribution of its K = 10 statistic under our
+    model: K = 10 runs drawn with replacement from ``pool`` (our runs), the statistic (D, or σ as
+    the authors' script computed it) over each draw.  A point value: percentile and two-sided p; a
+    bound (D ≥ x, σ ≤ x): p = the probability of a K = 10 value beyond it; a range (the span of the
+    paper's three trials): p = the probability of a value inside it.  ``ok`` is False only when
+    p < :data:`IMPROBABLE`."""
+    import numpy as np
+    from cpm.protocell import metrics as M
+    stat = "D_um" if kind == "D" else "sigma_branch_deg"
+    dist = M.resampled(pool, PAPER_K, stat, n=n, seed=seed)
+    if kind == "D":
+        point, rng, bmin, bmax = p.get("D_um"), p.get("D_um_range"), p.get("D_um_min"), None
+    else:
+        point, rng, bmin, bmax = p.get("sigma_deg"), p.get("sigma_deg_range"), None, p.get("sigma_deg_max")
+    out = {"stat": stat, "n_pool": int(len(pool)), "median": float(np.median(dist)) if len(dist) else float("nan"),
+           "central_95": [float(x) for x in np.percentile(dist, [2.5, 97.5])] if len(dist) else [float("nan")] * 2}
+    if point is not None:
+        w = M.where_falls(point * scale, dist)
+        out.update(kind_of="point", ref=point * scale, percentile=w["percentile"], p=w["p_two_sided"])
+    elif rng is not None:
+        a, b = rng[0] * scale, rng[1] * scale
+        out.update(kind_of="range", ref=(a, b), p=float(((dist >= a) & (dist <= b)).mean()))
+    elif bmin is not None:
+        out.update(kind_of="min", ref=bmin * scale, p=float((dist >= bmin * scale).mean()))
+    elif bmax is not None:
+        out.update(kind_of="max", ref=bmax, p=float((dist <= bmax).mean()))
+    else:
+        out.update(kind_of=None, p=float("nan"))
+    out["ok"] = not (out["p"] < IMPROBABLE)
+    return out
+
+
+def _sampling_text(c: dict, kind: str, value: float, ci) -> str:
+    unit = "µm" if kind == "D" else "°"
+    name = "D" if kind == "D" else "σ"
+    if c["kind_of"] is None:
+        return ""
+    lo, hi = c["central_95"]
+    tail = (f"our K = {PAPER_K} {name} has median {c['median']:.1f}{unit}, central 95 % {lo:.1f}–{hi:.1f}{unit} "
+            f"(pool of {c['n_pool']}); our estimate {value:.1f} [{ci[0]:.1f}, {ci[1]:.1f}]{unit}")
+    word = "consistent" if c["ok"] else "**not consistent**"
+    if c["kind_of"] == "point":
+        return f"{name} {word}: paper {c['ref']:.1f}{unit} at percentile {c['percentile']:.0f}, p = {c['p']:.3f}; {tail}"
+    if c["kind_of"] == "range":
+        a, b = c["ref"]
+        return f"{name} {word}: P(K = {PAPER_K} value in the paper's range {a:.1f}–{b:.1f}{unit}) = {c['p']:.3f}; {tail}"
+    rel = "≥" if c["kind_of"] == "min" else "≤"
+    return f"{name} {word}: P(K = {PAPER_K} value {rel} {c['ref']:.1f}{unit}) = {c['p']:.3f}; {tail}"
+
+
+def verdict(row: Row, d: dict, quick_scale: float, other: Optional[dict] = None, pool=None,
+            pool_source: str = "") -> dict:
+    """Verdicts from sampling distributions (:func:`sampling_check`); ``pool``: our runs for this
+    row (a study pool, or None for the row's own K runs)."""
+    import numpy as np
     p = PAPER.get(row.key, {})
-    okD, tD = _check(d["D_um"], d["ci"]["D_um"], p, "D", quick_scale)
-    # the paper's σ came from the authors' script: the smaller of the (−180, 180] and [0, 360) sds
-    okS, tS = _check(d["sigma_branch_deg"], d["ci"]["sigma_branch_deg"], p, "sigma")
+    own = np.asarray(d["vectors"], dtype=np.float64).reshape(-1, 2)
+    if pool is None:
+        pool, pool_source = own, f"the row's own {len(own)} runs"
+    cD = sampling_check(pool, p, "D", quick_scale)
+    cS = sampling_check(pool, p, "sigma")
+    okD, okS = cD["ok"], cS["ok"]
+    tD = _sampling_text(cD, "D", d["D_um"], d["ci"]["D_um"])
+    tS = _sampling_text(cS, "sigma", d["sigma_branch_deg"], d["ci"]["sigma_branch_deg"])
     causes = []
     if abs(d["sigma_deg"] - d["sigma_branch_deg"]) > 5:
         causes.append(f"directions straddle ±180°: the plain atan2 sd is {d['sigma_deg']:.0f}°, meaningless here; "
@@ -339,13 +411,54 @@ def verdict(row: Row, d: dict, quick_scale: float, other: Optional[dict] = None)
                 causes.append("4.2.4 and 4.8 semantics give different D (non-overlapping CIs): version semantics matter")
         if quick_scale != 1.0:
             causes.append(f"quick run: T = {d['cycles']}, K = {d['runs']}; the paper's D is scaled by T/50 assuming "
-                          f"steady travel, σ is not scaled (it shrinks with T for directed motion), CIs from K = "
-                          f"{d['runs']} runs are wide and, for σ, biased low")
+                          f"steady travel, σ is not scaled (it shrinks with T for directed motion)")
+        if len(pool) < MIN_POOL:
+            causes.append(f"the sampling distribution comes from only {len(pool)} runs (a bootstrap of the row's own "
+                          f"runs; for σ biased low): pass --pool with a directionality study for a larger pool")
         elif not causes:
-            causes.append(f"not explained by the measurement window or the version; with K = {d['runs']} runs the "
-                          f"paper's own estimate has a sampling error comparable to our CI, so part of the gap is the "
-                          f"paper's noise; the rest is a model difference (see docs/protocell.md)")
-    return {"ok": okD and okS, "D": tD, "sigma": tS, "causes": causes}
+            causes.append(f"the paper's K = {PAPER_K} value is improbable under our model even allowing for its own "
+                          f"sampling error (see docs/protocell.md)")
+    return {"ok": okD and okS, "D": tD, "sigma": tS, "causes": causes, "checks": {"D": cD, "sigma": cS},
+            "pool_source": pool_source}
+
+
+# ---------------------------------------------------------------------- pools from a directionality study
+def load_pools(path: str) -> list:
+    """The settings of a directionality study output (benchmarks/directionality_study.py): a JSON
+    file, or a folder holding directionality.json."""
+    if os.path.isdir(path):
+        path = os.path.join(path, "directionality.json")
+    d = _read_json(path)
+    if not isinstance(d.get("settings"), list):
+        raise ReproduceError(f"{path}: no 'settings' list; give the JSON benchmarks/directionality_study.py writes")
+    return d["settings"]
+
+
+def pool_for(row: Row, version: str, T: int, zone: int, settings: list):
+    """(vectors, description) of the study's runs matching a row (scale 1, no switches, same
+    semantics, T and zone), or None.  The hand-crafted rotations (and the right-facing 5×5 row)
+    use the four rotations pooled in the common frame, turned to the row's expected direction
+    (rotation symmetry, tested in tests/protocell/test_symmetry.py)."""
+    import numpy as np
+    from cpm.protocell import study
+    if row.scale != 1:
+        return None
+    match = [s for s in settings if s["version"] == version and s["cycles"] == T and s["zone"] == zone
+             and not s["switches"] and s["vectors"]]
+    if row.group == "rotations" or row.key == "right-5":
+        want = EXPECTED_DIRECTION.get(row.key, 0.0)
+        parts = [study.turn(study.common_frame(s["genome_name"], s["vectors"]), want)
+                 for s in match if s["genome_name"] in study.ROTATIONS]
+        what = "the four rotations pooled"
+    else:
+        parts = [np.asarray(s["vectors"], dtype=np.float64) for s in match if s["genome_name"] == row.genome_name]
+        what = row.genome_name
+    if not parts:
+        return None
+    v = np.concatenate(parts)
+    if len(v) < MIN_POOL:
+        return None
+    return v, f"study pool: {what}, {len(v)} runs"
 
 
 # ---------------------------------------------------------------------- assessment
@@ -371,6 +484,7 @@ class Assessment:
     table_rows: list                    # per row: label, paper (scaled), {version: D, D_ci, sigma, sigma_ci}
     trends: dict                        # version -> {"directions": ..., "scaling": ...} (see trend_checks)
     fragments: list                     # (row label, version, max pieces, checks) over all table runs
+    pool_path: str = ""                 # the directionality study the pools came from ("" : own runs)
 
     @property
     def details(self) -> list:
@@ -405,8 +519,11 @@ def trend_checks(res, versions) -> dict:
     return out
 
 
-def assess(rows, res, versions, T, K, quick) -> Assessment:
-    """Verdicts per (row, version), the comparison-figure rows, trends and fragmentation."""
+def assess(rows, res, versions, T, K, quick, pools: Optional[dict] = None, pool_path: str = "") -> Assessment:
+    """Verdicts per (row, version), the comparison-figure rows, trends and fragmentation.
+    ``pools``: {(row key, version): (vectors, description)} from a study (:func:`pool_for`); rows
+    without one are judged on their own runs."""
+    pools = pools or {}
     qs = T / 50.0 if T != 50 else 1.0
     cells, table_rows = {}, []
     for row in rows:
@@ -422,7 +539,8 @@ def assess(rows, res, versions, T, K, quick) -> Assessment:
             if d is None:
                 continue
             other = res.get((row.key, [x for x in versions if x != v][0])) if len(versions) > 1 else None
-            cells[(row.key, v)] = Cell(row, v, d, verdict(row, d, qs, other))
+            pv = pools.get((row.key, v))
+            cells[(row.key, v)] = Cell(row, v, d, verdict(row, d, qs, other, *(pv or (None, ""))))
             ci = d["ci"]
             tr["versions"][v] = {"D": d["D_um"], "D_ci": ci["D_um"], "sigma": d["sigma_branch_deg"],
                                  "sigma_ci": ci["sigma_branch_deg"]}
@@ -430,7 +548,8 @@ def assess(rows, res, versions, T, K, quick) -> Assessment:
     fragments = [(row.label, v, d.get("disconnected_max", 0), d.get("disconnected_checks", 0))
                  for row in rows for v in versions if (d := res.get((row.key, v))) is not None]
     return Assessment(rows=tuple(rows), versions=tuple(versions), T=T, K=K, quick=quick, quick_scale=qs, cells=cells,
-                      table_rows=table_rows, trends=trend_checks(res, versions), fragments=fragments)
+                      table_rows=table_rows, trends=trend_checks(res, versions), fragments=fragments,
+                      pool_path=pool_path)
 
 
 # ---------------------------------------------------------------------- rendering
@@ -479,6 +598,22 @@ def render_report(out, a: Assessment, res, seed, zone, viol, seconds) -> str:
              "σ_s: the authors' script's value (the smaller of the sds in (−180°, 180°] and [0°, 360°)), what the "
              "paper's numbers are and what the verdict compares; σ_c: circular sd.  Brackets: 95 % percentile "
              "bootstrap CI over the K runs.")
+    L.append("")
+    L.append(f"Verdicts come from sampling distributions, not from our CI: the paper's numbers are K = {PAPER_K} "
+             f"statistics, and σ from 10 runs is heavy-tailed (one run going another way moves it by 20° or more).  "
+             f"For each row, K = {PAPER_K} runs are drawn with replacement from a pool of our runs (4000 draws) and D "
+             f"and σ_s computed for each draw; the paper's value is placed in that distribution: a point value by "
+             f"its percentile and two-sided p, a bound (D ≥, σ ≤) by the probability of a K = {PAPER_K} value beyond "
+             f"it, a range (the span of the paper's three evolved trials) by the probability of a value inside it.  "
+             f"Rule: **not consistent** only when p < {IMPROBABLE} (the paper's value is improbable under our model); "
+             f"else consistent.  Our own estimate and its CI stay in the table.  The p values are in the verdict "
+             f"column (D, σ).")
+    L.append("")
+    srcs = sorted({c.verdict["pool_source"] for c in a.cells.values()})
+    L.append("Pools used: " + "; ".join(srcs) + (f" (from {a.pool_path})" if a.pool_path else "") + ".  "
+             + ("Rows judged on their own K runs use a bootstrap of those runs, whose σ is biased low and whose "
+                "tails are short: run `cpm reproduce --pool DIR` with a directionality study "
+                "(benchmarks/directionality_study.py) for large pools." if any("own" in x for x in srcs) else ""))
     if quick:
         L.append("")
         L.append(f"**Quick mode**: the paper's D (at T = 50) is shown scaled by T/50 = {qs:g} (steady travel); σ is "
@@ -502,14 +637,16 @@ def render_report(out, a: Assessment, res, seed, zone, viol, seconds) -> str:
             d, ci = c.d, c.d["ci"]
             s_txt = f"{d['sigma_deg']:.1f} / {_fmt_ci(d['sigma_branch_deg'], ci['sigma_branch_deg'])} / " \
                     f"{d['sigma_circular_deg']:.1f}"
+            ck = c.verdict["checks"]
             line += (f" {_fmt_ci(d['D_um'], ci['D_um'])} | {s_txt} | "
-                     f"{'consistent' if c.verdict['ok'] else '**not consistent**'} |")
+                     f"{'consistent' if c.verdict['ok'] else '**not consistent**'} "
+                     f"(p {_fmt_p(ck['D']['p'])}, {_fmt_p(ck['sigma']['p'])}) |")
         L.append(line)
     L.append("")
     L.append("## Verdicts")
     L.append("")
     for row, v, d, vd in a.details:
-        L.append(f"- **{row.label}**, {v}: {vd['D']}; {vd['sigma']}." + (
+        L.append(f"- **{row.label}**, {v} ({vd['pool_source']}): {vd['D']}; {vd['sigma']}." + (
             (" Note: " if vd["ok"] else " Likely cause: ") + "; ".join(vd["causes"]) + "." if vd["causes"] else ""))
     L.append("")
     L.append("## Trends")
@@ -661,7 +798,16 @@ def _main(args) -> int:
                     viol[v] = _read_json(p)
         else:
             viol = violations(versions, out, args.jobs, args.seed, args.fresh, vT, vK, log)
-    a = assess(rows, res, versions, T, K, args.quick)
+    pools = {}
+    if getattr(args, "pool", None):
+        settings = load_pools(args.pool)
+        for row in rows:
+            for v in versions:
+                pv = pool_for(row, v, T, zone, settings)
+                if pv is not None:
+                    pools[(row.key, v)] = pv
+        log(f"pools from {args.pool}: {len(pools)} of {len(rows) * len(versions)} row(s) x version(s)")
+    a = assess(rows, res, versions, T, K, args.quick, pools, getattr(args, "pool", None) or "")
     path = render_report(out, a, res, args.seed, zone, viol, time.perf_counter() - t0)
     print_table(a)
     print(f"report: {path}")
