@@ -137,23 +137,22 @@ def journal(path: str) -> Journal:
 
 
 def run_settings(settings: Sequence[Setting], jobs: int = 2, store=None, progress=None) -> dict:
-    """{setting: (runs, 2) vectors} for every setting, resumable through ``store``; the most
-    expensive settings (largest T) are submitted first."""
-    tasks, owner = [], []
-    for s in sorted(settings, key=lambda s: -s.cycles):
+    """{setting: (runs, 2) vectors} for every setting, resumable through ``store``.  Submission
+    order: the largest T first, then round-robin over the settings (run 0 of each, run 1 of each,
+    ...), so a study stopped early holds balanced partial pools."""
+    order = []
+    for i, s in enumerate(settings):
         for t in s.run_tasks():
-            tasks.append(Task(s.key(t), run_one, (t, s.switches)))
-            owner.append(s)
+            order.append((-s.cycles, t.index, i, s, t))
+    order.sort(key=lambda x: x[:3])
+    tasks = [Task(s.key(t), run_one, (t, s.switches)) for *_, s, t in order]
     if not tasks:
         return {}
     executor = InlineExecutor() if int(jobs) <= 1 else R.pool(int(jobs))
     got = _run(tasks, executor, store=store, progress=progress)
-    out: dict = {s: [] for s in settings}
-    seconds: dict = {s: 0.0 for s in settings}
-    for t, s in zip(tasks, owner):
-        out[s].append(got[t.key]["vector"])
-        seconds[s] += got[t.key]["wall_seconds"]
-    run_settings.seconds = seconds
+    out: dict = {s: [None] * s.runs for s in settings}
+    for (*_, s, t), task in zip(order, tasks):
+        out[s][t.index] = got[task.key]["vector"]
     return {s: np.asarray(v, dtype=np.float64).reshape(-1, 2) for s, v in out.items()}
 
 
