@@ -78,7 +78,10 @@ def main(argv=None):
         for p in a.run or PHASES:
             settings = phase(p)
             print(f"phase {p}: {len(settings)} settings, {sum(s.runs for s in settings)} runs", flush=True)
-            S.run_settings(settings, jobs=a.jobs, store=Journal(a.store), progress=stderr_progress(p, 30))
+            for v in VERSIONS:                 # 4.2.4 (CompuCell3D 4.2.4's comparison) first
+                part = [s for s in settings if s.version == v]
+                if part:
+                    S.run_settings(part, jobs=a.jobs, store=Journal(a.store), progress=stderr_progress(f"{p} {v}", 30))
         return 0
     return report(a)
 
@@ -140,6 +143,27 @@ def report(a) -> int:
            "σ circ °", "within ±30°", "mean dir °"], rows)
     _table("Per rotation: D µm / σ circ ° (N), and permutation p of a common value across the four",
            ["T", "zone", "semantics", "right", "up", "left", "down", "p D", "p σ circ"], rot_rows)
+    # what K = 10 runs of each pool report (the paper's sample size)
+    from cpm.protocell import metrics as M
+    krow = []
+    for key, pv in pools.items():
+        if len(pv) < 20:
+            continue
+        sig = M.resampled(pv, 10, "sigma_branch_deg", n=4000, seed=10)
+        dd = M.resampled(pv, 10, "D_um", n=4000, seed=11)
+        w = M.where_falls(14.2, sig)
+        q = out["pools"][key]
+        q["k10"] = {"sigma_branch": M.where_falls(14.2, sig), "p_sigma_le_15_7": float((sig <= 15.7).mean()),
+                    "D": {"median": float(np.median(dd)), "central_95": [float(x) for x in np.percentile(dd, [2.5, 97.5])],
+                          "p_D_ge_44": float((dd >= 44.0).mean())}}
+        krow.append((q["T"], q["zone"], q["semantics"], len(pv), f"{w['median']:.1f}",
+                     f"{w['central_95'][0]:.1f}–{w['central_95'][1]:.1f}", f"{w['percentile']:.1f}",
+                     f"{(sig <= 15.7).mean():.3f}", f"{np.median(dd):.1f}",
+                     "–".join(f"{x:.1f}" for x in np.percentile(dd, [2.5, 97.5])), f"{(dd >= 44.0).mean():.3f}"))
+    _table("What K = 10 runs report (4000 draws of 10 runs from each pool): σ branch and D; the paper's 14.2° "
+           "(right-facing) and its bounds σ ≤ 15.7°, D ≥ 44 µm (each rotation, T = 50)",
+           ["T", "zone", "semantics", "pool", "σ10 median", "σ10 central 95 %", "percentile of 14.2°",
+            "P(σ10 ≤ 15.7°)", "D10 median", "D10 central 95 %", "P(D10 ≥ 44)"], krow)
     # semantics comparisons
     crow = []
     for T, zone in ((10, 400), (10, 200), (50, 200), (50, 400)):

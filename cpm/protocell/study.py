@@ -128,8 +128,12 @@ def run_one(task: R.RunTask, switches: tuple = ()) -> dict:
             r = R.run_task(task)
         finally:
             R.build_simulation = build
-    return {"vector": [float(x) for x in r.vectors[0]], "seed": int(r.seed), "n_cells": int(r.n_cells),
-            "wall_seconds": float(r.wall_seconds), "loop_seconds": float(r.loop_seconds)}
+    out = {"vector": [float(x) for x in r.vectors[0]], "seed": int(r.seed), "n_cells": int(r.n_cells),
+           "wall_seconds": float(r.wall_seconds), "loop_seconds": float(r.loop_seconds)}
+    if r.tracks.shape[1] >= 2:           # the authors' figure-script window: MCS 0 -> last 400-MCS sample
+        out["trajectory_vector"] = [float(x) for x in r.tracks[0, -1] - r.tracks[0, 0]]
+        out["trajectory_mcs"] = [int(r.track_mcs[0]), int(r.track_mcs[-1])]
+    return out
 
 
 def journal(path: str) -> Journal:
@@ -193,13 +197,15 @@ def pool(results: dict, names: Sequence[str] = ROTATIONS, **match) -> np.ndarray
 
 
 # ---------------------------------------------------------------------- reading a store
-def collect(settings: Sequence[Setting], store) -> dict:
+def collect(settings: Sequence[Setting], store, field: str = "vector") -> dict:
     """{setting: (n, 2) vectors} of the runs ``store`` (a cpm.tasks store, e.g. :func:`journal`)
-    holds so far, in run order; n < setting.runs for a setting not finished (nothing is run)."""
-    held = store.load()
+    holds so far, in run order; n < setting.runs for a setting not finished (nothing is run).
+    ``field``: "vector" (MCS 100 -> end, the paper's definition) or "trajectory_vector" (MCS 0 ->
+    the last 400-MCS sample, the authors' figure script; only runs that stored it)."""
+    held = store.load() if hasattr(store, "load") else store
     out = {}
     for s in settings:
-        v = [held[k]["vector"] for k in (s.key(t) for t in s.run_tasks()) if k in held]
+        v = [held[k][field] for k in (s.key(t) for t in s.run_tasks()) if k in held and field in held[k]]
         out[s] = np.asarray(v, dtype=np.float64).reshape(-1, 2)
     return out
 
