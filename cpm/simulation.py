@@ -109,7 +109,7 @@ class Simulation:
                 self.terms.append(term)
         self._build_kernels()
         # terms with per-MCS work (e.g. FPP records the MCS of link creation)
-        self._before_sweep = [t for t in self.terms if hasattr(t, "before_sweep")]
+        self._before_sweep = [t for t in self.terms if "before_sweep" in t.hooks]
         self.n_attempts = int(self.lattice.n_sites * potts.flip2dim_ratio)
         self.mcs = 0
         self.stats = SweepStats()
@@ -297,7 +297,7 @@ class Simulation:
     def _on_cells_grown(self):
         changed = False
         for tk in self.term_kernels:
-            if hasattr(tk.owner, "resize"):
+            if tk.owner is not None and "resize" in tk.owner.hooks:
                 tk.params = tk.owner.resize(self)
                 changed = True
         if changed:

@@ -1,29 +1,24 @@
-"""Plugin handles for steppables: ONE alias table, and the objects behind it.
+"""Plugin handles for steppables, from the plugin descriptors (cpm/model/plugins/).
 
-:data:`PLUGIN_ATTRIBUTES` maps a CompuCell3D plugin name to the steppable attributes
-that hold its handle, in both spellings (CompuCell3D's ``plugin_init_dict``, plus
-VolumeTracker, CenterOfMass, ExternalPotential, Connectivity and the energy terms this
-engine has).  ``SteppableBasePy.core_init`` sets every one of them: the plugin object
-when the model loads the plugin (declared or as a dependency), ``None`` otherwise, as
-CompuCell3D does.  ``cc3d.cpp.CompuCell.get<Name>Plugin()`` returns the same objects.
+:data:`PLUGIN_ATTRIBUTES` maps a CompuCell3D plugin name to the steppable attributes that
+hold its handle, in both spellings (CompuCell3D's ``plugin_init_dict``): each descriptor's
+``handle_attributes``, plus :data:`CC3D_ONLY_ATTRIBUTES` for CompuCell3D plugins this engine
+does not have (their handles are always None here).  ``SteppableBasePy.core_init`` sets every
+one of them: the plugin object when the model loads the plugin (declared or as a dependency),
+``None`` otherwise, as CompuCell3D does.  ``cc3d.cpp.CompuCell.get<Name>Plugin()`` returns the
+same objects.
 
 Where the object comes from (:func:`plugin_object`):
 
-1. an engine term in ``sim.terms`` whose ``name`` is the plugin name: its
-   ``python_plugin(sim)`` if it defines one, else the term object itself (terms expose
-   CompuCell3D's plugin methods, e.g. LengthConstraint's ``setLengthConstraintData``).
-   An object with ``set_cell_resolver(fn)`` is given the id -> CellG view function, so
-   the cells it hands back (FPP's ``neighborAddress`` ...) are the steppables' cells;
-2. an engine tracker object in ``sim.plugin_objects`` (dict name -> object), if the
-   simulation provides one;
-3. for the passive trackers, an on-demand object here that answers from the lattice
-   (:class:`NeighborTrackerPlugin`, :class:`PixelTrackerPlugin`,
-   :class:`BoundaryPixelTrackerPlugin`, :class:`VolumeTrackerPlugin`,
-   :class:`CenterOfMassPlugin`, :class:`MomentOfInertiaPlugin`): declaring them costs
-   nothing per copy; a query costs one pass over the lattice, cached until the lattice
-   changes;
-4. otherwise a :class:`LoadedPlugin` placeholder whose methods raise
-   NotImplementedError naming the plugin.
+1. the descriptor's ``facade(session, term)`` (term: the engine term of that name in
+   ``sim.terms``, None for trackers): CompuCell3D's plugin methods over the engine's data,
+   e.g. :class:`NeighborTrackerPlugin` answering from the lattice (declaring a tracker costs
+   nothing per copy; a query costs one pass over the lattice, cached until it changes).  An
+   object with ``set_cell_resolver(fn)`` is given the id -> CellG view function, so the cells
+   it hands back (FPP's ``neighborAddress`` ...) are the steppables' cells;
+2. without a facade, the engine term itself (LengthConstraint's ``setLengthConstraintData``);
+3. otherwise a :class:`LoadedPlugin` placeholder whose methods raise NotImplementedError
+   naming the plugin.
 """
 from __future__ import annotations
 
@@ -31,43 +26,28 @@ from collections import defaultdict
 
 import numpy as np
 
+from cpm.model import plugins as descriptors_
 from .cells import NotSupportedYet, cell_id_of, lattice_key
 from .field import Point3D
 
-PLUGIN_ATTRIBUTES: dict[str, tuple[str, ...]] = {
-    "VolumeTracker": ("volume_tracker_plugin", "volumeTrackerPlugin"),
-    "CenterOfMass": ("center_of_mass_plugin", "centerOfMassPlugin"),
-    "NeighborTracker": ("neighbor_tracker_plugin", "neighborTrackerPlugin"),
-    "FocalPointPlasticity": ("focal_point_plasticity_plugin", "focalPointPlasticityPlugin"),
-    "PixelTracker": ("pixel_tracker_plugin", "pixelTrackerPlugin"),
-    "BoundaryPixelTracker": ("boundary_pixel_tracker_plugin", "boundaryPixelTrackerPlugin"),
+# CompuCell3D plugins without a descriptor here: their steppable handles exist and are None.
+CC3D_ONLY_ATTRIBUTES: dict[str, tuple[str, ...]] = {
     "BoundaryMonitor": ("boundary_monitor_plugin", "boundaryMonitorPlugin"),
-    "AdhesionFlex": ("adhesion_flex_plugin", "adhesionFlexPlugin"),
-    "PolarizationVector": ("polarization_vector_plugin", "polarizationVectorPlugin"),
     "Polarization23": ("polarization_23_plugin", "polarization23Plugin"),
-    "CellOrientation": ("cell_orientation_plugin", "cellOrientationPlugin"),
     "ContactOrientation": ("contact_orientation_plugin", "contactOrientationPlugin"),
-    "ContactLocalProduct": ("contact_local_product_plugin", "contactLocalProductPlugin"),
-    "ContactMultiCad": ("contact_multi_cad_plugin", "contactMultiCadPlugin"),
-    "ContactLocalFlex": ("contact_local_flex_plugin", "contactLocalFlexPlugin"),
-    "LengthConstraint": ("length_constraint_plugin", "lengthConstraintPlugin",
-                         "length_constraint_local_flex_plugin", "lengthConstraintLocalFlexPlugin"),
-    "ConnectivityGlobal": ("connectivity_global_plugin", "connectivityGlobalPlugin"),
     "ConnectivityLocalFlex": ("connectivity_local_flex_plugin", "connectivityLocalFlexPlugin"),
-    "Connectivity": ("connectivity_plugin", "connectivityPlugin"),
-    "Chemotaxis": ("chemotaxis_plugin", "chemotaxisPlugin"),
     "ClusterSurface": ("cluster_surface_plugin", "clusterSurfacePlugin"),
     "ClusterSurfaceTracker": ("cluster_surface_tracker_plugin", "clusterSurfaceTrackerPlugin"),
     "ElasticityTracker": ("elasticity_tracker_plugin", "elasticityTrackerPlugin"),
     "PlasticityTracker": ("plasticity_tracker_plugin", "plasticityTrackerPlugin"),
-    "MomentOfInertia": ("moment_of_inertia_plugin", "momentOfInertiaPlugin"),
     "OrientedGrowth": ("oriented_growth_plugin", "orientedGrowthPlugin"),
     "OrientedGrowth2": ("oriented_growth2_plugin",),
-    "Secretion": ("secretion_plugin", "secretionPlugin"),
-    "ExternalPotential": ("external_potential_plugin", "externalPotentialPlugin"),
-    "Volume": ("volume_plugin", "volumePlugin"),
-    "Surface": ("surface_plugin", "surfacePlugin"),
-    "Contact": ("contact_plugin", "contactPlugin"),
+}
+
+PLUGIN_ATTRIBUTES: dict[str, tuple[str, ...]] = {
+    **{d.name: d.handle_attributes for d in descriptors_.descriptors()
+       if d.kind == descriptors_.PLUGIN and d.handle_attributes},
+    **{k: v for k, v in CC3D_ONLY_ATTRIBUTES.items() if descriptors_.get(k) is None},
 }
 
 ALL_ATTRIBUTES = tuple(a for names in PLUGIN_ATTRIBUTES.values() for a in names)
@@ -80,7 +60,7 @@ def is_loaded(sim, name: str) -> bool:
         return True                        # always: the engine tracks volumes
     if m.has(name) or name in (m.load_order or ()):
         return True
-    return any(getattr(t, "name", None) == name for t in sim.terms)
+    return any(t.name == name for t in sim.terms)
 
 
 def plugin_object(session, name: str):
@@ -91,25 +71,23 @@ def plugin_object(session, name: str):
     sim = session.sim
     obj = None
     if is_loaded(sim, name):
-        obj = _engine_object(sim, name)
-        if obj is not None and callable(getattr(obj, "set_cell_resolver", None)):
+        d = descriptors_.get(name)
+        term = next((t for t in sim.terms if t.name == name), None)
+        if d is not None and d.facade:
+            obj = descriptors_.resolve(d.facade)(session, term)
+        elif term is not None:
+            obj = term
+        else:
+            obj = LoadedPlugin(name)
+        if callable(getattr(obj, "set_cell_resolver", None)):
             obj.set_cell_resolver(session.inventory.view)      # cells handed back are CellG views
-        if obj is None:
-            factory = ON_DEMAND.get(name)
-            obj = factory(session) if factory else LoadedPlugin(name)
     cache[name] = obj
     return obj
 
 
-def _engine_object(sim, name):
-    for t in sim.terms:
-        if getattr(t, "name", None) == name:
-            fn = getattr(t, "python_plugin", None)
-            return fn(sim) if callable(fn) else t
-    objs = getattr(sim, "plugin_objects", None)
-    if isinstance(objs, dict) and objs.get(name) is not None:
-        return objs[name]
-    return None
+def term_plugin(session, term):
+    """Facade of a term that builds its CompuCell3D plugin object itself (``python_plugin``)."""
+    return term.python_plugin(session.sim)
 
 
 class LoadedPlugin:
@@ -130,9 +108,10 @@ class LoadedPlugin:
 
 # ---------------------------------------------------------------- on-demand trackers
 class _LatticePlugin:
+    """A tracker's CompuCell3D object (a descriptor facade: ``cls(session, term=None)``)."""
     name = ""
 
-    def __init__(self, session):
+    def __init__(self, session, term=None):
         self._session = session
         self._key = None
         self._data = None
@@ -249,7 +228,7 @@ class PolarizationVectorPlugin:
     set.  Pure storage: no engine term reads it (CellOrientation's energy is 0, as in
     CompuCell3D)."""
 
-    def __init__(self, session):
+    def __init__(self, session, term=None):
         self._session = session
         self._vec: dict[int, tuple[float, float, float]] = {}
 
@@ -267,14 +246,3 @@ class PolarizationVectorPlugin:
 
     def __repr__(self):
         return "<PolarizationVectorPlugin>"
-
-
-ON_DEMAND = {
-    "VolumeTracker": VolumeTrackerPlugin,
-    "CenterOfMass": CenterOfMassPlugin,
-    "NeighborTracker": NeighborTrackerPlugin,
-    "PixelTracker": PixelTrackerPlugin,
-    "BoundaryPixelTracker": BoundaryPixelTrackerPlugin,
-    "MomentOfInertia": MomentOfInertiaPlugin,
-    "PolarizationVector": PolarizationVectorPlugin,
-}

@@ -233,13 +233,10 @@ class Steering:
         if old_spec is None or new_spec is None:
             raise NotImplementedError(f'steering <Plugin Name="{xml_name}"> is not supported yet')
         for i, term in enumerate(sim.terms):
-            if getattr(term, "name", None) != name:
+            if term.name != name:
                 continue
-            if hasattr(term, "steer"):
-                term.steer(new_spec, sim)
-                tk = term.kernel(sim) if getattr(term, "steer_rebuilds_kernel", False) else None
-                if tk is not None:
-                    sim.term_kernels[i] = tk
+            if "steer" in term.hooks:
+                term.steer(new_spec, sim)             # new params in place; the kernel stays
                 sim.refresh_params()
                 return
             if name not in STATELESS_TERMS:

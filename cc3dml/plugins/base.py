@@ -1,9 +1,8 @@
 """What a plugin/steppable parser module declares.
 
 A parser module in ``cc3dml/plugins/`` defines one or more :class:`ElementParser`
-objects in a module-level list ``PARSERS`` and is listed in ``registry.MODULES``.
-That is all it takes to add support for a new CompuCell3D plugin (and remove its
-name from ``known.py``).
+objects in a module-level list ``PARSERS``; the plugin's descriptor (cpm/model/plugins/)
+names the module, which is how the registry finds it.
 """
 from __future__ import annotations
 

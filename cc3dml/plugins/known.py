@@ -2,8 +2,8 @@
 
 The one place that lists them.  A name here gives the error "X is a CompuCell3D plugin
 that is not implemented yet" (collected as a not-implemented item, see
-``ModelErrors.not_implemented``), instead of "unknown plugin".  When a parser for one of
-them is added to ``registry.MODULES``, delete its name here (a test checks the two
+``ModelErrors.not_implemented``), instead of "unknown plugin".  It is the to-do list: when a
+plugin gets a descriptor (cpm/model/plugins/), delete its name here (a test checks the two
 lists do not overlap).
 
 Values are the feature name reported (aliases map to their main plugin).
@@ -63,15 +63,11 @@ NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "Mitosis": "Mitosis",
     "ObjInitializer": "ObjInitializer",
     "PIFDumper": "PIFDumper",
-    "PolygonInitializer": "PolygonInitializer",
-    "RandomBlobInitializer": "RandomBlobInitializer",
-    "RandomFieldInitializer": "RandomFieldInitializer",
     "ReactionDiffusionSolverFE_OpenCL_Implicit": "ReactionDiffusionSolverFE_OpenCL_Implicit",
     "ReactionDiffusionSolverFE_SavHog": "ReactionDiffusionSolverFE_SavHog",
     "ReactionDiffusionSolverFVM": "ReactionDiffusionSolverFVM",
     "SteadyStateDiffusionSolver": "SteadyStateDiffusionSolver",
     "SteadyStateDiffusionSolver2D": "SteadyStateDiffusionSolver2D",
-    "TubeInitializer": "TubeInitializer",
 }
 
 # Plugins CompuCell3D loads in a plugin's init (``pluginManager.get`` in its ``init``), for

@@ -33,6 +33,7 @@ import numpy as np
 
 from cpm.cells import TYPE
 from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
+from cpm.kernels.generic import Slot, F4, F8, I8
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
 # eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
@@ -79,6 +80,7 @@ def _program(formula: str, variables=("Molecule1", "Molecule2")):
 
 class AdhesionFlexTerm(VectorContactTerm):
     name = NAME
+    hooks = VectorContactTerm.hooks | frozenset({"before_sweep"})
 
     def __init__(self, params, sim, column: str = NAME):
         self.molecules = list(params.molecules)
@@ -290,3 +292,13 @@ class AdhesionFlexData:
 
     def assignAdhesionMoleculeDensityVector(self, _adhesionVector):
         self.adhesionMoleculeDensityVec = _adhesionVector
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((F4, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 2), (F8, 1),
+                                         (F8, 1), (I8, 1))),)
+
+
+def make_term(p, sim) -> AdhesionFlexTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return AdhesionFlexTerm(p.params, sim, column=p.xml_name or "AdhesionFlex")

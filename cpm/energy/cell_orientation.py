@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, I8
 from cpm.kernels.jit import term
 
 NAME = "CellOrientationEnergy"
@@ -50,8 +52,9 @@ class CellOrientationPlugin:
     get_lambda_cell_orientation = getLambdaCellOrientation
 
 
-class CellOrientationTerm:
+class CellOrientationTerm(Term):
     name = "CellOrientation"
+    hooks = frozenset({"python_plugin"})
 
     def __init__(self, params):
         self.params = params
@@ -66,3 +69,12 @@ class CellOrientationTerm:
 
     def python_plugin(self, sim):
         return self.plugin
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((I8, 1),), gate=0),)
+
+
+def make_term(p, sim) -> CellOrientationTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return CellOrientationTerm(p.params)

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from cpm.energy.term import Term
+
 
 class ExtraAttribPtr:
     """What ``cell.extraAttribPtr`` gives in the steppables layer: a handle naming one cell, for
@@ -136,7 +138,7 @@ class DataAccessor:
         return self._cls(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
 
 
-class VectorContactTerm:
+class VectorContactTerm(Term):
     """Python side shared by the three terms: the plugin's neighbourhood (offsets, distances,
     flat table), the per-cell vectors, re-packing the kernel parameters when an array is
     reallocated, and the plain-numpy total over neighbour pairs.
@@ -148,6 +150,7 @@ class VectorContactTerm:
     cluster do not interact; ``WeightEnergyByDistance`` divides each pair by its distance.
     """
     name = ""
+    hooks = frozenset({"resize", "python_plugin"})
 
     def __init__(self, params, sim, min_width: int, default_length: int, column: str):
         from cpm.neighbors import flat_table, offsets as neighbor_offsets

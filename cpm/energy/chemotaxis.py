@@ -37,6 +37,8 @@ import numpy as np
 
 from cpm.cells import CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F4, I8, U1
 from cpm.kernels.jit import hot
 from cpm.kernels.state import CF, CI, DIMS
 
@@ -123,18 +125,8 @@ def value(fl, ti, i, j, cell, row, cs, ct, conc, ci, cf, dims, NX, NY, store_com
 
 @hot
 def delta(idx, x, y, z, src, new, old, S, P):
-    dims = S[DIMS]
-    ci = S[CI]
-    cf = S[CF]
-    conc = P[0]
-    ent = P[1]
-    geo = P[2]
-    tf = P[3]
-    ti = P[4]
-    tm = P[5]
-    cfl = P[6]
-    cin = P[7]
-    cm = P[8]
+    dims, ci, cf, conc, ent, geo, tf, ti, tm = S[DIMS], S[CI], S[CF], P[0], P[1], P[2], P[3], P[4], P[5]
+    cfl, cin, cm = P[6], P[7], P[8]
     nx = dims[0]
     ny = dims[1]
     NX = geo[0]
@@ -202,10 +194,11 @@ def formula_id(name: str) -> int:
     return FORMULA_ID.get(name, F_SIMPLE)
 
 
-class ChemotaxisTerm:
+class ChemotaxisTerm(Term):
     """Per-type tables from the XML, per-cell tables for ``addChemotaxisData`` (one slot per
     distinct field name of the plugin), and CompuCell3D's plugin API (``python_plugin``)."""
     name = NAME
+    hooks = frozenset({"resize", "python_plugin"})
 
     def __init__(self, params, sim):
         self.params = params
@@ -323,3 +316,13 @@ class ChemotaxisTerm:
                 total32 = f32(total32 + v)
                 total64 += float(v)
         return total64 if alg == 2 else float(total32)
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((F4, 2), (I8, 2), (I8, 1), (F4, 3), (I8, 3), (U1, 3), (F4, 3), (I8, 3),
+                                         (U1, 3)), source=True),)
+
+
+def make_term(p, sim) -> ChemotaxisTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ChemotaxisTerm(p.params, sim)

@@ -25,6 +25,8 @@ import numpy as np
 from cpm.kernels.jit import hot, term
 
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8, I8
 from cpm.kernels.state import DIMS, FIELD, PERIODIC
 from cpm.neighbors import flat_table, interior, neighbor_at
 from cpm.neighbors import offsets as neighbor_offsets
@@ -57,12 +59,7 @@ def violates(idx, x, y, z, new, old, S, P):
     Away from the lattice edges (``interior``) neighbours are idx + a flat offset, else
     ``neighbor_index`` (-1 outside a NoFlux lattice: skipped in rule 1, the origin's cell in
     the ring)."""
-    field = S[FIELD]
-    dims = S[DIMS]
-    per = S[PERIODIC]
-    ring = P[1]
-    first = P[2]
-    ring_flat = P[3]
+    field, dims, per, ring, first, ring_flat = S[FIELD], S[DIMS], S[PERIODIC], P[1], P[2], P[3]
     first_flat = P[4]
     inner = interior(x, y, z, P[5], dims)
     touch = False
@@ -99,7 +96,7 @@ def delta(idx, x, y, z, new, old, S, P):
     return 0.0
 
 
-class ConnectivityTerm:
+class ConnectivityTerm(Term):
     name = NAME
 
     def __init__(self, params, dims, fixed_penalty: bool, penalty=None, column: str = NAME):
@@ -131,3 +128,13 @@ class ConnectivityTerm:
         first_flat, _ = flat_table(self.first, dims)     # first ⊂ ring: the ring's margin covers both
         self.P = (self.pen, self.ring, self.first, ring_flat, first_flat, margin)
         return TermKernel(self.column, __name__, "delta", self.P, total=None, owner=self)
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((F8, 1), (I8, 2), (I8, 2), (I8, 1), (I8, 1), (I8, 1))),)
+
+
+def make_term(p, sim) -> ConnectivityTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ConnectivityTerm(p.params, sim.lattice.dims, sim.semantics.connectivity_fixed_penalty,
+                            penalty=getattr(p.params, "override", None))

@@ -38,6 +38,8 @@ from cpm.kernels.jit import hot
 
 from cpm.cells import CONN_ON, TYPE, VOLUME
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8, I4, I8
 from cpm.kernels.state import CI, COPY_OFF, DIMS, FIELD, PERIODIC
 from cpm.neighbors import neighbor_index
 from cpm.neighbors import offsets as neighbor_offsets
@@ -61,9 +63,7 @@ def _next_stamp(P):
 def bfs_count(start, cell, skip, S, first, mark, queue, stamp):
     """Pixels reached from ``start`` through 1st-order neighbours owned by ``cell`` (never
     entering ``skip``), ``start`` included."""
-    field = S[FIELD]
-    dims = S[DIMS]
-    per = S[PERIODIC]
+    field, dims, per = S[FIELD], S[DIMS], S[PERIODIC]
     nx = dims[0]
     ny = dims[1]
     mark[start] = stamp
@@ -96,9 +96,7 @@ def _subject(c, ci, by_type):
 
 @hot
 def _first_neighbor_of(idx, cell, S, offs):
-    field = S[FIELD]
-    dims = S[DIMS]
-    per = S[PERIODIC]
+    field, dims, per = S[FIELD], S[DIMS], S[PERIODIC]
     nx = dims[0]
     ny = dims[1]
     x = idx % nx
@@ -121,11 +119,7 @@ def _fragmented(cell, seed, S, P):
 
 @hot
 def constraint_legacy(idx, new, old, S, P):
-    ci = S[CI]
-    field = S[FIELD]
-    by_type = P[0]
-    g = P[1]
-    first = P[2]
+    ci, field, by_type, g, first = S[CI], S[FIELD], P[0], P[1], P[2]
     sub_old = _subject(old, ci, by_type)
     pen_old = 1.0
     if old != 0 and ci[old, CONN_ON] == 0:
@@ -171,9 +165,7 @@ def constraint_legacy(idx, new, old, S, P):
 @hot
 def local_connected(idx, cell, add_pt, S, first, local):
     """CompuCell3D's ``check_local_connectivity`` (FastAlgorithm)."""
-    field = S[FIELD]
-    dims = S[DIMS]
-    per = S[PERIODIC]
+    field, dims, per = S[FIELD], S[DIMS], S[PERIODIC]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
@@ -228,10 +220,7 @@ def local_connected(idx, cell, add_pt, S, first, local):
 
 @hot
 def constraint_fast(idx, new, old, S, P):
-    ci = S[CI]
-    by_type = P[0]
-    first = P[2]
-    local = P[6]
+    ci, by_type, first, local = S[CI], P[0], P[2], P[6]
     pen = 0.0
     if new != 0:
         if not local_connected(idx, new, True, S, first, local) and _subject(new, ci, by_type):
@@ -247,9 +236,10 @@ def delta(idx, x, y, z, new, old, S, P):
     return 0.0
 
 
-class ConnectivityGlobalTerm:
+class ConnectivityGlobalTerm(Term):
     """The constraint; ``name`` is used only in messages (the trace column is "Connectivity")."""
     name = NAME
+    hooks = frozenset({"resize"})
 
     def __init__(self, params, n_types: int, dims, n_sites: int):
         self.params = params
@@ -302,3 +292,14 @@ class ConnectivityGlobalTerm:
     def getConnectivityStrength(self, cell) -> float:
         c = int(getattr(cell, "id", cell))
         return float(self.strength[c]) if c > 0 else 0.0
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+_P = ((F8, 1), (I8, 1), (I8, 2), (I4, 1), (I8, 1), (I8, 1), (I8, 2), (F8, 1))
+GENERIC_SLOTS = (Slot(__name__, "delta", _P, constraint="constraint_fast", in_sum=False),
+                 Slot(__name__, "delta", _P, constraint="constraint_legacy", in_sum=False))
+
+
+def make_term(p, sim) -> ConnectivityGlobalTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ConnectivityGlobalTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.n_sites)

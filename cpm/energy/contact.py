@@ -11,6 +11,8 @@ import numpy as np
 from cpm.cells import CLUSTER, TYPE
 from cpm.energy.base import neighbor_pairs
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8, I8
 from cpm.kernels.jit import term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -60,7 +62,7 @@ def cluster_pairs(sim, off):
     return a, b, k, same
 
 
-class ContactTerm:
+class ContactTerm(Term):
     """Contact, and the base of the type-table terms (ContactInternal, ContactCompartment):
     P = (J, off, w) + flat_table(off) unless ``_pack`` says otherwise."""
     name = NAME
@@ -97,3 +99,13 @@ class ContactTerm:
         ci = sim.cells.ci
         m = self._counted(a, b, same)
         return float((J[ci[a[m], TYPE], ci[b[m], TYPE]] * w[k[m]]).sum() / 2.0)   # unordered pairs seen twice
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+PARAMS_TYPE = ((F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1))     # numba type of P (also ContactInternal's)
+GENERIC_SLOTS = (Slot(__name__, "delta", PARAMS_TYPE),)
+
+
+def make_term(p, sim) -> ContactTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ContactTerm(p.params, sim.n_types, column=p.xml_name or "Contact")

@@ -12,6 +12,7 @@ import numpy as np
 
 from cpm.cells import TYPE
 from cpm.energy.contact import ContactTerm, cluster_pairs, type_table
+from cpm.kernels.generic import Slot, F8, I8
 from cpm.kernels.jit import term
 from cpm.kernels.pair import ALL_PAIRS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -49,3 +50,12 @@ class ContactCompartmentTerm(ContactTerm):
         ta, tb = ci[a, TYPE], ci[b, TYPE]
         e = np.where(same, Jint[ta, tb], J[ta, tb])[a != b]
         return float(e.sum() / 2.0)
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((F8, 2), (F8, 2), (I8, 2), (I8, 1), (I8, 1))),)
+
+
+def make_term(p, sim) -> ContactCompartmentTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ContactCompartmentTerm(p.params, sim.n_types)

@@ -8,6 +8,8 @@ ContactInternal does.
 from __future__ import annotations
 
 from cpm.energy.contact import ContactTerm, pair
+from cpm.kernels.generic import Slot
+from cpm.energy.contact import PARAMS_TYPE
 from cpm.kernels.jit import term
 from cpm.kernels.pair import SAME_CLUSTER, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -28,3 +30,12 @@ class ContactInternalTerm(ContactTerm):
     @staticmethod
     def _counted(a, b, same):
         return same
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", PARAMS_TYPE),)
+
+
+def make_term(p, sim) -> ContactInternalTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ContactInternalTerm(p.params, sim.n_types)

@@ -27,6 +27,7 @@ import numpy as np
 
 from cpm.cells import TYPE
 from cpm.energy.cell_vectors import DataAccessor, ExtraAttribPtr, VectorContactTerm, cell_id
+from cpm.kernels.generic import Slot, F8, I8
 from cpm.energy.contact import set_type_energy
 from cpm.kernels.jit import hot, term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
@@ -130,16 +131,8 @@ def after(idx, x, y, z, new, old, S, P):
     """After the copy old → new at idx (field already holds new): NeighborTracker's common
     surfaces (the same final counts as CompuCell3D's old-then-new loops; rows are unordered
     sets), then the entries of new and old."""
-    field = S[FIELD]
-    dims = S[DIMS]
-    per = S[PERIODIC]
-    ci = S[CI]
-    tn = P[P_TN]
-    ta = P[P_TA]
-    tcnt = P[P_TCNT]
-    flags = P[P_FLAGS]
-    off1 = P[P_OFF1]
-    flat1 = P[P_FLAT1]
+    field, dims, per, ci, tn, ta, tcnt = S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[P_TN], P[P_TA], P[P_TCNT]
+    flags, off1, flat1 = P[P_FLAGS], P[P_OFF1], P[P_FLAT1]
     inner = interior(x, y, z, P[P_MARGIN1], dims)
     for k in range(off1.shape[0]):
         q = neighbor_at(idx, x, y, z, k, off1, flat1, inner, dims, per)
@@ -176,6 +169,7 @@ class ContactLocalFlexTerm(VectorContactTerm):
     """The neighbourhood, re-packing and the total over neighbour pairs are VectorContactTerm's
     (its per-cell float vectors are unused here: one zero column)."""
     name = NAME
+    hooks = VectorContactTerm.hooks | frozenset({"before_sweep", "resize"})
 
     def __init__(self, params, sim, column: str = NAME):
         super().__init__(params, sim, min_width=1, default_length=0, column=column)
@@ -327,3 +321,14 @@ class ContactLocalFlexData:
     @J.setter
     def J(self, value):
         self._t.Jl[self._c, self._slot()] = float(value)
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((I8, 2), (F8, 2), (I8, 1), (I8, 2), (I8, 2), (I8, 1), (F8, 2), (I8, 2),
+                                         (F8, 1), (I8, 1), (I8, 1), (I8, 2), (I8, 1), (I8, 1), (I8, 1)),
+                      after="after"),)
+
+
+def make_term(p, sim) -> ContactLocalFlexTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ContactLocalFlexTerm(p.params, sim, column=p.xml_name or "ContactLocalFlex")

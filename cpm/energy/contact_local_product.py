@@ -20,6 +20,7 @@ import numpy as np
 from cpm.cells import TYPE
 from cpm.energy.contact import set_type_energy
 from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
+from cpm.kernels.generic import Slot, F4, F8, I8
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
 # eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
@@ -174,3 +175,13 @@ class ContactLocalProductData:
     @jVec.setter
     def jVec(self, vec):
         self._t.repack(self._t.vec.assign(self._c, list(vec)))
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((F4, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 1), (F8, 1),
+                                         (I8, 2), (F8, 1), (F8, 1))),)
+
+
+def make_term(p, sim) -> ContactLocalProductTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ContactLocalProductTerm(p.params, sim, column=p.xml_name or "ContactLocalProduct")

@@ -20,6 +20,7 @@ import numpy as np
 from cpm.cells import TYPE
 from cpm.energy.contact import set_type_energy
 from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm
+from cpm.kernels.generic import Slot, F4, F8, I8
 from cpm.kernels.jit import hot, term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -129,3 +130,13 @@ class ContactMultiCadData:
     @jVec.setter
     def jVec(self, vec):
         self._t.repack(self._t.vec.assign(self._c, list(vec)))
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((F4, 2), (F8, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 1),
+                                         (F8, 1))),)
+
+
+def make_term(p, sim) -> ContactMultiCadTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ContactMultiCadTerm(p.params, sim, column=p.xml_name or "ContactMultiCad")

@@ -33,6 +33,8 @@ from cpm.kernels.jit import OPTIONS, hot
 
 from cpm.cells import LAMBDA_VEC_X, TYPE, VOLUME, XCM
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F4, I8, U1
 from cpm.kernels.state import CF, CI, CP, DIMS, FIELD
 from cpm.neighbors import neighbor_index
 
@@ -92,11 +94,7 @@ def _lambda_of(c, ci, cp, P):
 
 @hot
 def delta_pixel(idx, x, y, z, new, old, S, P):
-    field = S[FIELD]
-    dims = S[DIMS]
-    ci = S[CI]
-    cp = S[CP]
-    off = P[4]
+    field, dims, ci, cp, off = S[FIELD], S[DIMS], S[CI], S[CP], P[4]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
@@ -171,9 +169,7 @@ def _inv_diff(a, b, n):
 @hot
 def _com_shift(c, inc, x, y, z, S):
     """(ΔCOMx, ΔCOMy, ΔCOMz) of cell c gaining (inc = 1) or losing (inc = −1) (x, y, z)."""
-    ci = S[CI]
-    cf = S[CF]
-    dims = S[DIMS]
+    ci, cf, dims = S[CI], S[CF], S[DIMS]
     V = np.float64(ci[c, VOLUME])
     cx = cf[c, XCM]
     cy = cf[c, XCM + 1]
@@ -194,8 +190,7 @@ def _com_shift(c, inc, x, y, z, S):
 
 @hot
 def delta_com(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    cp = S[CP]
+    ci, cp = S[CI], S[CP]
     e = 0.0
     if old != 0:
         lx, ly, lz, use = _lambda_of(old, ci, cp, P)
@@ -227,8 +222,9 @@ def _any_lambda_vec(cp):
     return False
 
 
-class ExternalPotentialTerm:
+class ExternalPotentialTerm(Term):
     name = NAME
+    hooks = frozenset({"before_sweep"})
 
     def __init__(self, params, n_types: int, dims, periodic, column: str = NAME):
         self.params = params
@@ -288,3 +284,13 @@ class ExternalPotentialTerm:
             com = np.array([x.mean(), y.mean(), z.mean()])
             e += float(self.cell_lambda(sim, int(c)) @ com)
         return e
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+_P = ((F4, 1), (F4, 2), (U1, 1), (I8, 1), (I8, 2), (I8, 1))
+GENERIC_SLOTS = (Slot(__name__, "delta_pixel", _P, gate=5), Slot(__name__, "delta_com", _P, gate=5))
+
+
+def make_term(p, sim) -> ExternalPotentialTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ExternalPotentialTerm(p.params, sim.n_types, sim.lattice.dims, sim.lattice.periodic_arr)

@@ -49,6 +49,8 @@ from numba import njit
 
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F4, F8, I8, U8
 from cpm.kernels.jit import OPTIONS, hot
 from cpm.kernels.state import CF, CI, DIMS, FIELD, PERIODIC
 from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
@@ -149,7 +151,7 @@ def _unlink(li, head, cnt, kind, c, l):
 @hot
 def link_find(P, kind, a, b):
     """Slot of the link of ``kind`` between cells a and b (either order), or -1."""
-    return _find(P[2], P[5], P[6], kind, a, b)
+    return _find(P[P_LI], P[P_HEAD], P[P_CNT], kind, a, b)
 
 
 @hot
@@ -167,8 +169,8 @@ def _find(li, head, cnt, kind, a, b):
 
 @hot
 def anchor_find(P, c, anchor_id):
-    li = P[2]
-    l = P[5][c, K_ANC]
+    li = P[P_LI]
+    l = P[P_HEAD][c, K_ANC]
     while l >= 0:
         if li[l, L_ANCHOR] == anchor_id:
             return l
@@ -180,12 +182,7 @@ def anchor_find(P, c, anchor_id):
 def link_add(P, kind, a, b, lam, l0, maxd, ea, maxnj, norder, anchor_id, ax, ay, az, mcs):
     """Create a link (b = -1 for an anchor); returns its slot, or -1 when the table is full
     (counted in st[S_OVERFLOW]; the capacity rule makes this unreachable from the kernel)."""
-    st = P[1]
-    li = P[2]
-    lf = P[3]
-    free = P[4]
-    head = P[5]
-    cnt = P[6]
+    st, li, lf, free, head, cnt = P[P_ST], P[P_LI], P[P_LF], P[P_FREE], P[P_HEAD], P[P_CNT]
     nf = st[S_NFREE]
     if nf == 0:
         st[S_OVERFLOW] += 1
@@ -221,11 +218,7 @@ def link_add(P, kind, a, b, lam, l0, maxd, ea, maxnj, norder, anchor_id, ax, ay,
 
 @hot
 def link_remove(P, l):
-    st = P[1]
-    li = P[2]
-    free = P[4]
-    head = P[5]
-    cnt = P[6]
+    st, li, free, head, cnt = P[P_ST], P[P_LI], P[P_FREE], P[P_HEAD], P[P_CNT]
     if li[l, L_ALIVE] == 0:
         return
     kind = li[l, L_KIND]
@@ -240,7 +233,7 @@ def link_remove(P, l):
 
 @hot
 def remove_cell_links(P, c, kind):
-    head = P[5]
+    head = P[P_HEAD]
     while head[c, kind] >= 0:
         link_remove(P, head[c, kind])
 
@@ -421,8 +414,8 @@ def _elastic(lam, length, target):
 @hot
 def law(P, lam, length, target):
     """The constituent law of float32 (λ, L, L0): elastic, or the custom LinkConstituentLaw (double)."""
-    if P[0][C_LAW] != 0:
-        return eval_custom(P[13], P[14], P[15], lam, length, target)
+    if P[P_CFG][C_LAW] != 0:
+        return eval_custom(P[P_CODE], P[P_CONST], P[P_STACK], lam, length, target)
     return _elastic(lam, length, target)
 
 
@@ -436,19 +429,8 @@ def _try_junction(P, S, x, y, z, new, kind):
     the first qualifying position of a uniformly random permutation is a uniformly random
     qualifying position, so one draw (and only when two different cells qualify) gives the
     same distribution as the full shuffle."""
-    field = S[FIELD]
-    dims = S[DIMS]
-    per = S[PERIODIC]
-    ci = S[CI]
-    cfg = P[0]
-    li = P[2]
-    head = P[5]
-    cnt = P[6]
-    tabi = P[8]
-    typ = P[9]
-    off = P[10]
-    cand = P[11]
-    flat = P[P_FLAT]
+    field, dims, per, ci, cfg, li, head = S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[P_CFG], P[P_LI], P[P_HEAD]
+    cnt, tabi, typ, off, cand, flat = P[P_CNT], P[P_TABI], P[P_TYP], P[P_OFF], P[P_CAND], P[P_FLAT]
     inner = interior(x, y, z, P[P_MARGIN], dims)
     idx = x + dims[0] * (y + dims[1] * z)
     tn = ci[new, TYPE]
@@ -495,7 +477,7 @@ def _try_junction(P, S, x, y, z, new, kind):
         return -1
     if not distinct:
         return cand[0]
-    return cand[fast_integer(P[12], 0, nq - 1)]
+    return cand[fast_integer(P[P_RNG], 0, nq - 1)]
 
 
 @_inline
@@ -505,18 +487,8 @@ def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
     (bx..) / (ax..): X's COM before / after (float32); other_b / other_a: the float32 COMs
     of the other cell of the copy (its id in [3]).  λ, L0: the link's own values with
     <Local/> and for anchors, else the table at [type(partner)][type(X)]."""
-    dims = S[DIMS]
-    per = S[PERIODIC]
-    ci = S[CI]
-    cf = S[CF]
-    cfg = P[0]
-    li = P[2]
-    lf = P[3]
-    head = P[5]
-    tabf = P[7]
-    code = P[13]
-    consts = P[14]
-    stack = P[15]
+    dims, per, ci, cf, cfg, li, lf = S[DIMS], S[PERIODIC], S[CI], S[CF], P[P_CFG], P[P_LI], P[P_LF]
+    head, tabf, code, consts, stack = P[P_HEAD], P[P_TABF], P[P_CODE], P[P_CONST], P[P_STACK]
     local = cfg[C_LOCAL] != 0
     custom = cfg[C_LAW] != 0
     tx = ci[X, TYPE]
@@ -583,7 +555,7 @@ def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
 def delta(idx, x, y, z, new, old, S, P):
     if new == old:
         return 0.0
-    st = P[1]
+    st = P[P_ST]
     st[S_JKIND] = -1
     if new != 0:
         for kind in (K_INT, K_REG):
@@ -594,15 +566,13 @@ def delta(idx, x, y, z, new, old, S, P):
                 st[S_JIDX] = idx
                 st[S_JNEW] = new
                 st[S_JPART] = p
-                return np.float64(P[7][kind, ci[new, TYPE], ci[p, TYPE], T_EA])
-    head = P[5]
+                return np.float64(P[P_TABF][kind, ci[new, TYPE], ci[p, TYPE], T_EA])
+    head = P[P_HEAD]
     has_o = old != 0 and (head[old, 0] >= 0 or head[old, 1] >= 0 or head[old, 2] >= 0)
     has_n = new != 0 and (head[new, 0] >= 0 or head[new, 1] >= 0 or head[new, 2] >= 0)
     if not has_o and not has_n:
         return 0.0
-    dims = S[DIMS]
-    ci = S[CI]
-    cf = S[CF]
+    dims, ci, cf = S[DIMS], S[CI], S[CF]
     # COMs before / after (float32), CompuCell3D's arithmetic
     ob = (np.float32(0.0), np.float32(0.0), np.float32(0.0), np.int64(-1))
     oa = ob
@@ -648,13 +618,7 @@ def delta(idx, x, y, z, new, old, S, P):
 def _break_one(P, S, X):
     """Delete X's first anchor beyond int(maxDistance), else its first such regular link;
     independently its first such internal link (post-copy COMs in double)."""
-    dims = S[DIMS]
-    per = S[PERIODIC]
-    ci = S[CI]
-    cf = S[CF]
-    li = P[2]
-    lf = P[3]
-    head = P[5]
+    dims, per, ci, cf, li, lf, head = S[DIMS], S[PERIODIC], S[CI], S[CF], P[P_LI], P[P_LF], P[P_HEAD]
     V = ci[X, VOLUME]
     if V == 0:
         return
@@ -698,8 +662,7 @@ def _imax(v):
 
 @hot
 def after(idx, x, y, z, new, old, S, P):
-    st = P[1]
-    ci = S[CI]
+    st, ci = P[P_ST], S[CI]
     jk = st[S_JKIND]
     match = jk >= 0 and st[S_JIDX] == idx and st[S_JNEW] == new
     st[S_JKIND] = -1
@@ -709,8 +672,7 @@ def after(idx, x, y, z, new, old, S, P):
     if match and new != 0:
         p = st[S_JPART]
         if ci[p, ALIVE] != 0 and ci[p, VOLUME] > 0 and link_find(P, jk, new, p) < 0:
-            tabf = P[7]
-            tabi = P[8]
+            tabf, tabi = P[P_TABF], P[P_TABI]
             tn = ci[new, TYPE]
             tp = ci[p, TYPE]
             link_add(P, jk, new, p, tabf[jk, tn, tp, T_LAM], tabf[jk, tn, tp, T_L0], tabf[jk, tn, tp, T_MAXD],
@@ -726,7 +688,7 @@ def after(idx, x, y, z, new, old, S, P):
 @hot
 def set_mcs(mcs, S, P):
     """The MCS new links record (multi-MCS kernel calls; ``before_sweep`` sets it otherwise)."""
-    P[1][S_MCS] = mcs
+    P[P_ST][S_MCS] = mcs
 
 
 # ============================================================================ Python side
@@ -739,9 +701,10 @@ def _law_program(params):
             np.zeros(depth + 1, dtype=np.float64))
 
 
-class FocalPointPlasticityTerm:
+class FocalPointPlasticityTerm(Term):
     """The engine term; ``self.plugin`` is the Python API object (CompuCell3D's method names)."""
     name = NAME
+    hooks = frozenset({"before_sweep", "resize", "python_plugin"})
 
     def __init__(self, params, sim, column: str = NAME):
         self.params = params
@@ -914,3 +877,15 @@ def get_plugin(sim):
         if isinstance(t, FocalPointPlasticityTerm):
             return t.plugin
     return None
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta",
+                      ((I8, 1), (I8, 1), (I8, 2), (F4, 2), (I8, 1), (I8, 2), (I8, 2), (F4, 4), (I8, 4), (I8, 3),
+                       (I8, 2), (I8, 1), (U8, 1), (I8, 2), (F8, 1), (F8, 1), (I8, 1), (I8, 1)),
+                      after="after", on_mcs="set_mcs"),)
+
+
+def make_term(p, sim) -> FocalPointPlasticityTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return FocalPointPlasticityTerm(p.params, sim, column=p.xml_name or "FocalPointPlasticity")

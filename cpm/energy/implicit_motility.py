@@ -40,6 +40,8 @@ from numba import njit
 from cpm.cells import ALIVE, BIAS_VEC_X, BIAS_VEC_Y, BIAS_VEC_Z, LAMBDA_MOTILITY, TYPE
 from cpm.energy.external_potential import _com_shift
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8, I8
 from cpm.kernels.jit import OPTIONS, hot
 from cpm.kernels.state import CF, CI
 
@@ -72,8 +74,7 @@ def _lambda(c, ci, cf, P):
 
 @hot
 def delta(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    cf = S[CF]
+    ci, cf = S[CI], S[CF]
     e = 0.0
     if old != 0:
         e -= _push(old, -1, x, y, z, S, _lambda(old, ci, cf, P))
@@ -98,8 +99,9 @@ def _any_active(ci, cf, n, mode, lam_by_type):
     return False
 
 
-class ImplicitMotilityTerm:
+class ImplicitMotilityTerm(Term):
     name = NAME
+    hooks = frozenset({"before_sweep", "steer"})
 
     def __init__(self, params, n_types: int, column: str = NAME):
         self.column = column
@@ -140,3 +142,12 @@ class ImplicitMotilityTerm:
         if self.mode_arr[0] == BY_TYPE:
             return float(self.lam_by_type[sim.cells.ci[c, TYPE]])
         return float(sim.cells.cf[c, LAMBDA_MOTILITY])
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta", ((I8, 1), (F8, 1), (I8, 1)), gate=2),)
+
+
+def make_term(p, sim) -> ImplicitMotilityTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return ImplicitMotilityTerm(p.params, sim.n_types)

@@ -53,6 +53,8 @@ from cpm.kernels.jit import hot, term
 
 from cpm.cells import (LEN_LAMBDA, LEN_MINOR, LEN_TARGET, SX, SXX, SXY, SXZ, SYZ, TYPE, VOLUME)
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8, I8
 from cpm.kernels.state import CF, CI
 
 NAME = "LengthConstraint"
@@ -190,8 +192,7 @@ def _side_2d(c, dv, pa, pb, ci, cf, T, a, b, cross, f32):
 
 @term
 def delta_2d(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    cf = S[CF]
+    ci, cf = S[CI], S[CF]
     T = P[0]
     g = P[1]
     a = g[1]
@@ -216,8 +217,7 @@ def track_cc3d_tensor(idx, x, y, z, new, old, S, P):
     """``after`` hook: CompuCell3D's MomentOfInertia watcher, operation for operation, on the
     term's own double tensor ``P[2]`` (iXX, iYY, iZZ, iXY, iXZ, iYZ), from the post-copy volume
     and CenterOfMass numerators.  Its rounding decides float32 ties in the old formula."""
-    ci = S[CI]
-    cf = S[CF]
+    ci, cf = S[CI], S[CF]
     It = P[2]
     px = np.float64(x)
     py = np.float64(y)
@@ -309,8 +309,7 @@ def _side_2d_cc3d(c, gain, pa, pb, ci, cf, T, It, a, b, cross):
 
 @term
 def delta_2d_cc3d(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    cf = S[CF]
+    ci, cf = S[CI], S[CF]
     T = P[0]
     g = P[1]
     It = P[2]
@@ -373,8 +372,7 @@ def _side_3d(c, dv, px, py, pz, ci, cf, T):
 
 @hot
 def delta_3d(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    cf = S[CF]
+    ci, cf = S[CI], S[CF]
     T = P[0]
     e = 0.0
     px = np.float64(x)
@@ -410,9 +408,10 @@ def _cell_id(cell) -> int:
     return int(getattr(cell, "id", cell))
 
 
-class LengthConstraintTerm:
+class LengthConstraintTerm(Term):
     """The energy term and CompuCell3D's Python-facing LengthConstraint plugin object."""
     name = NAME
+    hooks = frozenset({"resize"})
 
     def __init__(self, params, n_types: int, dims, float32: bool = False, column: str = NAME, sim=None):
         self.params = params
@@ -565,3 +564,17 @@ def semiaxes(sim, cell) -> tuple[float, float, float]:
     lmin, lmax = 0.5 * (i11 + i22) - rad, 0.5 * (i11 + i22) + rad
     lmin = 0.0 if abs(lmin) < 0.000001 else lmin
     return 2 * math.sqrt(lmin / V), 0.0, 2 * math.sqrt(lmax / V)
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+_P = ((F8, 2), (I8, 1), (F8, 2))
+GENERIC_SLOTS = (Slot(__name__, "delta_2d", _P),
+                 Slot(__name__, "delta_2d_cc3d", _P, after="track_cc3d_tensor"),
+                 Slot(__name__, "delta_3d", _P))
+
+
+def make_term(p, sim) -> LengthConstraintTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    column = p.xml_name if p.xml_name == "LengthConstraintLocalFlex" else NAME
+    return LengthConstraintTerm(p.params, sim.n_types, sim.lattice.dims,
+                                float32=sim.semantics.length_constraint_float32, column=column, sim=sim)

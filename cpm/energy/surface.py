@@ -15,6 +15,8 @@ from cpm.kernels.jit import hot, term
 
 from cpm.cells import LAMBDA_SURFACE, SURFACE, TARGET_SURFACE, TYPE
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8
 from cpm.kernels.state import CI, CP
 from cpm.trackers.surface import surface_change
 from cpm.energy.base import surfaces_from_lattice
@@ -30,8 +32,7 @@ def _side(lam, S0, dS, target, scale):
 
 @term
 def delta_global(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    g = P[0]
+    ci, g = S[CI], P[0]
     dsn, dso = surface_change(idx, x, y, z, new, old, S)
     e = 0.0
     if new != 0:
@@ -43,10 +44,7 @@ def delta_global(idx, x, y, z, new, old, S, P):
 
 @term
 def delta_by_type(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    g = P[0]
-    ts = P[1]
-    ls = P[2]
+    ci, g, ts, ls = S[CI], P[0], P[1], P[2]
     dsn, dso = surface_change(idx, x, y, z, new, old, S)
     e = 0.0
     if new != 0:
@@ -60,9 +58,7 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
 
 @term
 def delta_by_cell(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    cp = S[CP]
-    g = P[0]
+    ci, cp, g = S[CI], S[CP], P[0]
     dsn, dso = surface_change(idx, x, y, z, new, old, S)
     e = 0.0
     if new != 0:
@@ -74,7 +70,7 @@ def delta_by_cell(idx, x, y, z, new, old, S, P):
     return e
 
 
-class SurfaceTerm:
+class SurfaceTerm(Term):
     name = NAME
 
     def __init__(self, params, n_types: int, column: str = NAME):
@@ -114,3 +110,14 @@ class SurfaceTerm:
             T = np.abs(sim.cells.cp[ids, TARGET_SURFACE].astype(np.float64))
             L = sim.cells.cp[ids, LAMBDA_SURFACE].astype(np.float64)
         return float(np.sum(L * (Sv - T) ** 2))
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta_global", ((F8, 1),)),
+                 Slot(__name__, "delta_by_type", ((F8, 1), (F8, 1), (F8, 1))),
+                 Slot(__name__, "delta_by_cell", ((F8, 1),)))
+
+
+def make_term(p, sim) -> SurfaceTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return SurfaceTerm(p.params, sim.n_types, column=p.xml_name or "Surface")

@@ -14,6 +14,8 @@ from cpm.kernels.jit import hot, term
 
 from cpm.cells import LAMBDA_VOLUME, TARGET_VOLUME, TYPE, VOLUME
 from cpm.kernels.compose import TermKernel
+from cpm.energy.term import Term
+from cpm.kernels.generic import Slot, F8
 from cpm.kernels.state import CI, CP
 
 NAME = "Volume"
@@ -34,9 +36,7 @@ def delta_global(idx, x, y, z, new, old, S, P):
 
 @term
 def delta_by_type(idx, x, y, z, new, old, S, P):
-    ci = S[CI]
-    tv = P[0]
-    lv = P[1]
+    ci, tv, lv = S[CI], P[0], P[1]
     e = 0.0
     if new != 0:
         t = ci[new, TYPE]
@@ -50,8 +50,7 @@ def delta_by_type(idx, x, y, z, new, old, S, P):
 @term
 def delta_by_cell(idx, x, y, z, new, old, S, P):
     # float32 arithmetic, as CompuCell3D's per-cell branch (float targetVolume, lambdaVolume)
-    ci = S[CI]
-    cp = S[CP]
+    ci, cp = S[CI], S[CP]
     one = np.float32(1.0)
     two = np.float32(2.0)
     e = 0.0
@@ -62,7 +61,7 @@ def delta_by_cell(idx, x, y, z, new, old, S, P):
     return e
 
 
-class VolumeTerm:
+class VolumeTerm(Term):
     name = NAME
 
     def __init__(self, params, n_types: int, column: str = NAME):
@@ -102,3 +101,14 @@ class VolumeTerm:
             T = sim.cells.cp[ids, TARGET_VOLUME].astype(np.float64)
             L = sim.cells.cp[ids, LAMBDA_VOLUME].astype(np.float64)
         return float(np.sum(L * (V - T) ** 2))
+
+
+# the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type
+GENERIC_SLOTS = (Slot(__name__, "delta_global", ((F8, 1),)),
+                 Slot(__name__, "delta_by_type", ((F8, 1), (F8, 1))),
+                 Slot(__name__, "delta_by_cell", ((F8, 1),)))
+
+
+def make_term(p, sim) -> VolumeTerm:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+    return VolumeTerm(p.params, sim.n_types, column=p.xml_name or "Volume")

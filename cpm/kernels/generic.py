@@ -19,8 +19,8 @@ A model the generic kernel cannot serve (a term variant not in ``SLOTS``, a term
 twice, a params tuple of another numba type) gets the specialised kernel: ``pack_plan``
 returns None and says why in ``reason``.
 
-Adding a term variant: one ``Slot`` line below; ``template`` lists the (dtype, ndim) of
-each params entry (``tests/engine/test_generic_kernel.py`` checks every slot against a
+Adding a term variant: one ``Slot`` in its term module's ``GENERIC_SLOTS`` (collected here in
+plugin-descriptor order, :func:`slots`); ``template`` lists the (dtype, ndim) of each params entry (``tests/engine/test_generic_kernel.py`` checks every slot against a
 real model's params where one is at hand; a mismatch only costs the specialised path).
 """
 from __future__ import annotations
@@ -48,52 +48,37 @@ class Slot:
         return f"{self.module}.{self.delta}|{self.after}|{self.constraint}|{self.gate}|{self.source}"
 
 
-F8, I8, F4, U1, I4, U8 = "float64", "int64", "float32", "uint8", "int32", "uint64"
-_E = "cpm.energy."
-_CONTACT = ((F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1))
-_LC = ((F8, 2), (I8, 1), (F8, 2))
-_CG = ((F8, 1), (I8, 1), (I8, 2), (I4, 1), (I8, 1), (I8, 1), (I8, 2), (F8, 1))
-_EP = ((F4, 1), (F4, 2), (U1, 1), (I8, 1), (I8, 2), (I8, 1))
+F8, I8, F4, U1, I4, U8 = "float64", "int64", "float32", "uint8", "int32", "uint64"    # Slot.template dtypes
 
-# Fixed slot order (never reorder within a release: the generic module's text follows it).
-SLOTS: tuple[Slot, ...] = (
-    Slot(_E + "volume", "delta_global", ((F8, 1),)),
-    Slot(_E + "volume", "delta_by_type", ((F8, 1), (F8, 1))),
-    Slot(_E + "volume", "delta_by_cell", ((F8, 1),)),
-    Slot(_E + "surface", "delta_global", ((F8, 1),)),
-    Slot(_E + "surface", "delta_by_type", ((F8, 1), (F8, 1), (F8, 1))),
-    Slot(_E + "surface", "delta_by_cell", ((F8, 1),)),
-    Slot(_E + "contact", "delta", _CONTACT),
-    Slot(_E + "contact_internal", "delta", _CONTACT),
-    Slot(_E + "contact_compartment", "delta", ((F8, 2), (F8, 2), (I8, 2), (I8, 1), (I8, 1))),
-    Slot(_E + "length_constraint", "delta_2d", _LC),
-    Slot(_E + "length_constraint", "delta_2d_cc3d", _LC, after="track_cc3d_tensor"),
-    Slot(_E + "length_constraint", "delta_3d", _LC),
-    Slot(_E + "connectivity", "delta", ((F8, 1), (I8, 2), (I8, 2), (I8, 1), (I8, 1), (I8, 1))),
-    Slot(_E + "connectivity_global", "delta", _CG, constraint="constraint_fast", in_sum=False),
-    Slot(_E + "connectivity_global", "delta", _CG, constraint="constraint_legacy", in_sum=False),
-    Slot(_E + "external_potential", "delta_pixel", _EP, gate=5),
-    Slot(_E + "external_potential", "delta_com", _EP, gate=5),
-    Slot(_E + "chemotaxis", "delta", ((F4, 2), (I8, 2), (I8, 1), (F4, 3), (I8, 3), (U1, 3), (F4, 3), (I8, 3),
-                                      (U1, 3)), source=True),
-    Slot(_E + "cell_orientation", "delta", ((I8, 1),), gate=0),
-    Slot(_E + "implicit_motility", "delta", ((I8, 1), (F8, 1), (I8, 1)), gate=2),
-    Slot(_E + "focal_point_plasticity", "delta",
-         ((I8, 1), (I8, 1), (I8, 2), (F4, 2), (I8, 1), (I8, 2), (I8, 2), (F4, 4), (I8, 4), (I8, 3), (I8, 2),
-          (I8, 1), (U8, 1), (I8, 2), (F8, 1), (F8, 1), (I8, 1), (I8, 1)),
-         after="after", on_mcs="set_mcs"),
-    Slot(_E + "adhesion_flex", "delta",
-         ((F4, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 2), (F8, 1), (F8, 1), (I8, 1))),
-    Slot(_E + "contact_local_product", "delta",
-         ((F4, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 1), (F8, 1), (I8, 2), (F8, 1), (F8, 1))),
-    Slot(_E + "contact_multi_cad", "delta",
-         ((F4, 2), (F8, 2), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 1), (F8, 1))),
-    Slot(_E + "contact_local_flex", "delta",
-         ((I8, 2), (F8, 2), (I8, 1), (I8, 2), (I8, 2), (I8, 1), (F8, 2), (I8, 2), (F8, 1), (I8, 1), (I8, 1), (I8, 2),
-          (I8, 1), (I8, 1), (I8, 1)), after="after"),
-)
 
-_BY_KEY = {s.key: i for i, s in enumerate(SLOTS)}
+def _collect_slots() -> tuple[Slot, ...]:
+    """Every term module's ``GENERIC_SLOTS``, in plugin-descriptor order (cpm/model/plugins/),
+    each module once.  The generic module's text follows this order; a new plugin adds its
+    slots (and so a new generic module, compiled once) without any edit here."""
+    import importlib
+    from cpm.model import plugins
+    mods = dict.fromkeys(d.term for d in plugins.descriptors() if d.term)
+    return tuple(s for m in mods for s in getattr(importlib.import_module(m), "GENERIC_SLOTS", ()))
+
+
+_SLOTS: Optional[tuple[Slot, ...]] = None
+_BY_KEY: dict[str, int] = {}
+
+
+def slots() -> tuple[Slot, ...]:
+    global _SLOTS
+    if _SLOTS is None:
+        _SLOTS = _collect_slots()
+        _BY_KEY.update({s.key: i for i, s in enumerate(_SLOTS)})
+    return _SLOTS
+
+
+def __getattr__(name):            # ``generic.SLOTS``: collected on first use (term modules import this one)
+    if name == "SLOTS":
+        return slots()
+    raise AttributeError(name)
+
+
 TRACKER_FLAGS = ("surface", "com", "inertia")     # flags[1], flags[2], flags[3]
 
 
@@ -103,7 +88,7 @@ def dummy_params(slot: Slot) -> tuple:
 
 
 def _dummies():
-    return tuple(dummy_params(s) for s in SLOTS)
+    return tuple(dummy_params(s) for s in slots())
 
 
 _DUMMY = None
@@ -128,19 +113,20 @@ class Plan:
 def pack_plan(term_kernels, trackers) -> tuple[Optional[Plan], str]:
     """(plan, "") when the generic kernel can run these terms, else (None, reason)."""
     import numba
-    slots = []
+    table = slots()
+    used = []
     for tk in term_kernels:
         i = _BY_KEY.get(tk.key)
-        if i is None or SLOTS[i].on_mcs != tk.on_mcs or SLOTS[i].in_sum != tk.in_sum:
+        if i is None or table[i].on_mcs != tk.on_mcs or table[i].in_sum != tk.in_sum:
             return None, f"term {tk.name} ({tk.key}) has no generic slot"
-        if i in slots:
+        if i in used:
             return None, f"term {tk.name} is declared twice"
-        if numba.typeof(tk.params) != numba.typeof(dummy_params(SLOTS[i])):
+        if numba.typeof(tk.params) != numba.typeof(dummy_params(table[i])):
             return None, f"term {tk.name}: params type {numba.typeof(tk.params)} differs from its slot's"
-        slots.append(i)
-    has_con = any(SLOTS[i].constraint for i in slots)
+        used.append(i)
+    has_con = any(table[i].constraint for i in used)
     flags = np.array([int(has_con)] + [int(t in trackers) for t in TRACKER_FLAGS], dtype=np.int64)
-    return Plan(tuple(slots), np.array(slots, dtype=np.int64), flags), ""
+    return Plan(tuple(used), np.array(used, dtype=np.int64), flags), ""
 
 
 def pack(plan: Plan, TP: tuple) -> tuple:

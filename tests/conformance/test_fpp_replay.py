@@ -13,7 +13,7 @@ Beyond the replay, the exact sampler regenerates each whole trace (TestOutputGen
 Legacy stream, seed 1): links then form and break inside our own sweeps.
 
 ExternalPotential (in every one of these scenes) was written concurrently: until
-``cpm.energy.TERMS`` has it, the replay adds its recorded ΔE to ours for the probability
+``cpm.energy.term_names()`` has it, the replay adds its recorded ΔE to ours for the probability
 check and lists it in ``missing_terms``; once it exists its column is checked too.
 """
 import subprocess
@@ -22,7 +22,7 @@ import sys
 import pytest
 
 from cc3dml.parse import load_model
-from cpm.energy import TERMS
+from cpm.energy import term_names
 from cpm.energy.focal_point_plasticity import get_plugin
 from cpm.io.trace import read_trace, replay
 from cpm.simulation import Simulation
@@ -67,7 +67,7 @@ def test_fpp_trace_replay(name):
     assert "FocalPointPlasticity" not in res.missing_terms
     assert res.max_abs_err["FocalPointPlasticity"] <= FPP_TOL
     # terms still missing are only those nobody has implemented yet
-    assert all(t not in TERMS for t in res.missing_terms), res.missing_terms
+    assert all(t not in term_names() for t in res.missing_terms), res.missing_terms
     for t in ("Contact", "Volume", "ExternalPotential"):
         if t in res.max_abs_err:
             assert res.max_abs_err[t] <= 1e-5, (t, res.max_abs_err[t])
@@ -114,7 +114,7 @@ def test_cpm_run_passes_fpp_testrun(tmp_path, name):
     from cpm.api import script_only_runs
     if not CONFORMANCE.exists():
         pytest.skip("conformance data not available")
-    if "ExternalPotential" not in TERMS:
+    if "ExternalPotential" not in term_names():
         pytest.skip("these scenes also need ExternalPotential, not implemented yet")
     project = scene(name)
     scripts = sorted((project.parent / "Simulation").glob("*.py"))
@@ -145,7 +145,7 @@ def test_exact_sampler_regenerates_fpp_trace(tmp_path, name):
     from tests.conformance.test_exact_stream import compare_traces
     if not CONFORMANCE.exists():
         pytest.skip("conformance data not available")
-    if "ExternalPotential" not in TERMS:
+    if "ExternalPotential" not in term_names():
         pytest.skip("these scenes also need ExternalPotential, not implemented yet")
     dst = tmp_path / name
     shutil.copytree(CONFORMANCE / name, dst)

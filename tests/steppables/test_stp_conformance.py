@@ -7,7 +7,7 @@ import shutil
 import pytest
 
 from cpm.cli import main as cli
-from cpm.energy import TERMS
+from cpm.energy import term_names
 
 SCENES = {
     "FocalPointPlasticityAnchorsPython_test_run": ("FocalPointPlasticity", "ExternalPotential"),
@@ -18,7 +18,7 @@ SCENES = {
 
 
 def _need(terms):
-    missing = [t for t in terms if t not in TERMS]
+    missing = [t for t in terms if t not in term_names()]
     if missing:
         pytest.skip(f"engine terms not available: {missing}")
 

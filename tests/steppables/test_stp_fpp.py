@@ -8,14 +8,12 @@ import pytest
 
 from cpm import api
 from cpm.cli import main as cli
-from cpm.energy import TERMS
 from steppables import SteppableBasePy, run_steppables
 from steppables.compat import aliases
 
 ROOT = Path(__file__).resolve().parents[2]
 PROJECT = ROOT / "models" / "fpp_targets" / "fpp_targets.cc3d"
 
-pytestmark = pytest.mark.skipif("FocalPointPlasticity" not in TERMS, reason="FocalPointPlasticity not in the engine")
 
 
 def test_fpp_targets_example(tmp_path):

@@ -6,7 +6,6 @@ from pathlib import Path
 import pytest
 
 from cpm import api
-from cpm.energy import TERMS
 from steppables import SteppableBasePy, run_steppables
 from steppables.compat import aliases
 
@@ -58,7 +57,6 @@ class LinkApiProbe(SteppableBasePy):
         self.checked.append(mcs)
 
 
-@pytest.mark.skipif("FocalPointPlasticity" not in TERMS, reason="FocalPointPlasticity not in the engine")
 def test_fpp_link_api_as_compucell3d():
     sim = api.simulation(str(PROJECT), seed=3)
     probe = LinkApiProbe()

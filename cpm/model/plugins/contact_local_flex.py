@@ -1,0 +1,7 @@
+"""Descriptor: ContactLocalFlex (cpm/model/plugins/__init__.py)."""
+from cpm.model.plugins import Plugin
+
+PLUGINS = (
+    Plugin("ContactLocalFlex", "cc3dml.plugins.contact_local_flex", term="cpm.energy.contact_local_flex",
+           facade="steppables.plugins:term_plugin", specs="ContactLocalFlexPlugin"),
+)
