@@ -324,14 +324,29 @@ def load_config(path: Optional[str] = None, overrides: Optional[dict] = None) ->
 
 
 # ---------------------------------------------------------------------- fitness functions
+def _replicate_tasks(genome: str, seed: int, cfg: dict) -> list:
+    from .replicates import replicate_tasks
+    return replicate_tasks(genome, cfg["runs"], cfg["cycles"], seed=seed, layout=cfg["layout"], scale=cfg["scale"],
+                           zone=cfg["zone"], zones_per_lattice=cfg["zones_per_lattice"],
+                           cc3d_version=cfg["cc3d_version"], sampler=cfg["sampler"])
+
+
+def fitness_of_runs(records: list, cfg: dict) -> dict:
+    """F, D, σ and per-run vectors of one genome from its runs' :func:`replicates.run_replicate`
+    records (any order; none for a genome without cells: zero vectors, as ``evaluate``)."""
+    from . import metrics as M
+    from .replicates import replicate_vectors
+    vec = replicate_vectors(records, cfg["runs"])
+    m = M.summarize(vec, cfg["cycles"])
+    return {"F": m.F, "D": m.D_um, "sigma": m.sigma_deg, "direction": m.mean_direction_deg,
+            "vectors": vec.tolist(), "seconds": float(sum(r["seconds"] for r in records))}
+
+
 def simulation_fitness(genome: str, seed: int, cfg: dict) -> dict:
-    """F, D, σ and per-run vectors from K real runs of T cycles (in this process)."""
-    from .replicates import evaluate
-    ev = evaluate(genome, runs=cfg["runs"], cycles=cfg["cycles"], layout=cfg["layout"], scale=cfg["scale"],
-                  zone=cfg["zone"], zones_per_lattice=cfg["zones_per_lattice"], cc3d_version=cfg["cc3d_version"],
-                  seed=seed, jobs=1, sampler=cfg["sampler"])
-    return {"F": ev.F, "D": ev.D_um, "sigma": ev.sigma_deg, "direction": ev.mean_direction_deg,
-            "vectors": np.asarray(ev.vectors).tolist(), "seconds": ev.seconds}
+    """F, D, σ and per-run vectors from K real runs of T cycles (in this process): the runs
+    :func:`evaluate_generation` schedules one task each, here one after the other."""
+    from .replicates import run_replicate
+    return fitness_of_runs([run_replicate(t) for t in _replicate_tasks(genome, seed, cfg)], cfg)
 
 
 def _stub_hang_gate() -> None:
@@ -440,8 +455,15 @@ def _legacy_key(rec: dict) -> str:
 
 
 def _checked_result(r) -> dict:
+    """A journal record: a genome's evaluation result, or one run's record (``replicate``)."""
     def fail(what):
         raise ValueError("the result" + what)
+    if isinstance(r, dict) and r.get("replicate") is True:
+        if isinstance(r.get("index"), bool) or not isinstance(r.get("index"), int) or \
+                not isinstance(r.get("seconds"), (int, float)):
+            fail(" is a run record without an integer index and seconds")
+        check_result({"F": 0.0, "D": 0.0, "sigma": 0.0, "vectors": r.get("vectors")}, fail)
+        return r
     return check_result(r, fail)
 
 
@@ -539,12 +561,36 @@ def evaluate_generation(ck: Checkpoint, executor: Executor, out: str, meter: "Pr
     # largest morphologies first (cost ~ cells): the generation does not end on one long
     # evaluation while the other workers idle; results go by key, so the order changes nothing else
     todo = sorted((i for i in range(len(pop)) if results[i] is None), key=lambda i: -Genome.parse(pop[i]).n_cells)
-    tasks = [Task(eval_key(gen, i, seeds[i], pop[i]), evaluate_one, (cfg["fitness"], pop[i], seeds[i], cfg))
-             for i in todo]
-    index = {t.key: i for t, i in zip(tasks, todo)}
+    # The simulation fitness runs as one task per run (lattice), not per genome: a generation's
+    # last tasks are then single runs and every worker stays busy to the end.  A genome's result
+    # is the same function of the same runs (fitness_of_runs), so the GA is unchanged.
+    per_run = cfg["fitness"] == "simulation"
+    tasks, index, runs_of, need = [], {}, {}, {}
+    for i in todo:
+        key = eval_key(gen, i, seeds[i], pop[i])
+        if not per_run:
+            tasks.append(Task(key, evaluate_one, (cfg["fitness"], pop[i], seeds[i], cfg)))
+            index[key] = i
+            continue
+        from .replicates import run_replicate
+        rts = _replicate_tasks(pop[i], seeds[i], cfg)
+        runs_of[i], need[i] = [], len(rts)
+        for rt in rts:
+            tasks.append(Task(f"{key}:run{rt.index}", run_replicate, (rt,)))
+            index[tasks[-1].key] = i
+        if not rts:                          # no cells: nothing to simulate
+            results[i] = fitness_of_runs([], cfg)
+    if per_run:                              # a run of a big genome first, then round robin: no long tail
+        tasks.sort(key=lambda t: (int(t.key.rsplit(":run", 1)[1]), todo.index(index[t.key])))
 
     def record(task, result, cached):
-        results[index[task.key]] = result
+        i = index[task.key]
+        if per_run:
+            runs_of[i].append(result)
+            if len(runs_of[i]) < need[i]:
+                return
+            result = fitness_of_runs(runs_of[i], cfg)
+        results[i] = result
         if not cached:
             fs = [r["F"] for r in results if r is not None]
             meter.update(gen, cfg["generations"], sum(r is not None for r in results), len(pop), max(fs),

@@ -480,6 +480,35 @@ def _check(runs, cycles, layout, scale, zone, genome=None, zones_per_lattice=1, 
     return check_layout(layout), check_scale(scale), int(zone)
 
 
+def replicate_tasks(genome, runs: int, cycles: int, *, seed: int, layout: str = "cartesian", scale: int = 1,
+                    zone: int = DEFAULT_ZONE, zones_per_lattice: int = 1, cc3d_version: Optional[str] = None,
+                    sampler: str = "boundary") -> list:
+    """The RunTasks :func:`evaluate` runs for these settings (none for a genome without cells): a
+    caller that schedules runs itself (the GA: every run of a generation is one task) gets the same
+    runs, and :func:`replicate_vectors` of their results gives :func:`evaluate`'s vectors."""
+    g, _ = resolve_genome(genome)
+    layout, scale, zone = _check(runs, cycles, layout, scale, zone, g, zones_per_lattice)
+    if g.n_cells == 0:
+        return []
+    return _tasks_for(g, int(runs), cycles, seed, layout, scale, zone, zones_per_lattice, cc3d_version, sampler,
+                      True, False, 0)
+
+
+def run_replicate(task: RunTask) -> dict:
+    """One RunTask's result as a small JSON record (a worker's answer in the GA's journal)."""
+    r = run_task(task)
+    return {"replicate": True, "index": int(r.index), "vectors": np.asarray(r.vectors).tolist(),
+            "seconds": float(r.wall_seconds)}
+
+
+def replicate_vectors(records: Sequence[dict], runs: int) -> np.ndarray:
+    """(runs, 2) vectors of :func:`run_replicate` records, in run order (as :func:`evaluate`)."""
+    recs = sorted(records, key=lambda r: r["index"])
+    if not recs:
+        return np.zeros((int(runs), 2))
+    return np.concatenate([np.asarray(r["vectors"], dtype=np.float64).reshape(-1, 2) for r in recs])[:int(runs)]
+
+
 def evaluate(genome, runs: int = 4, cycles: int = 10, *, layout: str = "cartesian", scale: int = 1,
              zone: int = DEFAULT_ZONE, zones_per_lattice: int = 1, cc3d_version: Optional[str] = None,
              seed: int = 0, jobs: Optional[int] = None, executor: Optional[Executor] = None,

@@ -232,3 +232,22 @@ def test_real_simulation_smoke(tmp_path):
     assert len(res) == 4 and all(np.isfinite(r["F"]) and len(r["vectors"]) == 1 for r in res)
     assert len(ck.next_population) == 4
     assert os.path.exists(tmp_path / "r" / "fig5_fitness.png")
+
+
+def test_per_run_tasks_give_evaluate_results(tmp_path):
+    """The GA schedules each run of a genome as its own task (fitness_of_runs of run_replicate
+    records); that equals evaluate()'s K runs of the same genome and seed exactly, and a
+    generation on 2 processes equals one in this process: K = 3, T = 1."""
+    from cpm.protocell.replicates import evaluate
+    cfg = E.load_config(CONFIG, {"fitness": "simulation", "population": 4, "generations": 1, "runs": 3,
+                                 "cycles": 1})
+    genome = "4444444444544455555555555"
+    got = E.simulation_fitness(genome, 11, cfg)
+    ev = evaluate(genome, runs=3, cycles=1, seed=11, layout=cfg["layout"], scale=cfg["scale"], zone=cfg["zone"],
+                  zones_per_lattice=cfg["zones_per_lattice"], cc3d_version=cfg["cc3d_version"],
+                  sampler=cfg["sampler"], jobs=1)
+    assert got["vectors"] == np.asarray(ev.vectors).tolist()
+    assert (got["F"], got["D"], got["sigma"]) == (ev.F, ev.D_um, ev.sigma_deg)
+    E.run(cfg, str(tmp_path / "a"), workers=1, progress=False, plots=False)
+    E.run(cfg, str(tmp_path / "p"), workers=2, progress=False, plots=False)
+    assert _csv(tmp_path / "a") == _csv(tmp_path / "p")
