@@ -1,6 +1,8 @@
-"""<Steppable Type="BlobInitializer">: square cells whose corners lie in a disc (§6.6)."""
+"""<Steppable Type="BlobInitializer">: square cells whose corners lie in a disc (§6.6); the legacy form's
+<CellSortInit> and <Engulfment> (applied in that order after the blob, cpm/io/initializers.py)."""
 from __future__ import annotations
 
+from cpm.model.initializer_specs import Engulfment
 from cpm.model.spec import BlobInitializerSpec, BlobRegion
 from .base import ROLE_INITIALIZER, STEPPABLE, ElementParser
 from .uniform_initializer import grid_params, point
@@ -11,9 +13,11 @@ LEGACY = ("Radius", "Width", "Gap", "CellSortInit", "Engulfment")
 def parse_legacy(el, ctx):
     """The old form: top-level Radius/Width/Gap, one blob at the lattice centre, every cell type 1
     (CompuCell3D's default without <Types>), then <CellSortInit>yes</CellSortInit> types 1/2 at random."""
-    if ctx.first(el, "Engulfment", warn_repeats=False) is not None:
-        ctx.not_implemented(ctx.first(el, "Engulfment"), "BlobInitializer Engulfment",
-                            "BlobInitializer <Engulfment> is not implemented yet", "set the types from a steppable")
+    engulfment = None
+    if (eng_el := ctx.first(el, "Engulfment")) is not None:
+        engulfment = parse_engulfment(eng_el, ctx)
+        if engulfment is None:
+            return None
     rad_el = ctx.first(el, "Radius")
     if rad_el is None:
         ctx.error(el, "the legacy BlobInitializer form needs <Radius>", "or use <Region> elements")
@@ -39,7 +43,22 @@ def parse_legacy(el, ctx):
         ctx.error(el, "the legacy BlobInitializer form makes cells of type 1" + (" and 2" if cell_sort else ""),
                   "define those type ids in the CellType plugin, or use <Region> with <Types>")
         return None
-    return BlobInitializerSpec(regions=[region], source=ctx.src(el), cell_sort_init=cell_sort)
+    return BlobInitializerSpec(regions=[region], source=ctx.src(el), cell_sort_init=cell_sort, engulfment=engulfment)
+
+
+def parse_engulfment(el, ctx):
+    """<Engulfment BottomType= TopType= EngulfmentCutoff= EngulfmentCoordinate=/>: all four required
+    (CompuCell3D reads each); a coordinate other than x/y/z (any case) leaves every cell type 1."""
+    bottom = ctx.type_id(el, ctx.attr(el, "BottomType"), "BottomType cell type")
+    top = ctx.type_id(el, ctx.attr(el, "TopType"), "TopType cell type")
+    cutoff = ctx.int_attr(el, "EngulfmentCutoff", unsigned=True)
+    coord = ctx.attr(el, "EngulfmentCoordinate")
+    if None in (bottom, top, cutoff, coord):
+        return None
+    axis = {"x": 0, "y": 1, "z": 2}.get(coord.lower()) if len(coord) == 1 else None
+    if axis is None:
+        ctx.warn(el, f"EngulfmentCoordinate {coord!r} is not x, y or z: every cell gets type 1 (as CompuCell3D)")
+    return Engulfment(bottom_type=bottom, top_type=top, cutoff=cutoff, axis=axis)
 
 
 def parse(el, ctx):

@@ -1,27 +1,71 @@
-"""CompuCell3D's C++ initializers: PIFInitializer, UniformInitializer, BlobInitializer (§6.5-6.6).
+"""CompuCell3D's C++ initializers (§6.5-6.6): PIFInitializer, UniformInitializer, BlobInitializer
+(with its legacy CellSortInit and Engulfment), Tube/PolygonInitializer (cpm/io/shape_initializers.py),
+RandomField/RandomBlobInitializer (cpm/io/field_builder.py).
 
 All writes go through ``Simulation.set_pixels`` (the kernel's single write path), so
 volumes, surfaces, centres of mass and the boundary set are right from the start and
-cells that lose every pixel to a later box die, as in CompuCell3D.
+cells that lose every pixel to a later box die, as in CompuCell3D.  The initializers that
+draw cell types share one generator, CompuCell3D's singleton (``_type_rng``), in XML order.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from cpm.model import initializer_specs as ispec
 from cpm.model.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
 from cpm import rng as rngmod
 
 
 def apply_initializers(sim) -> None:
+    from cpm.io import field_builder, shape_initializers as shapes
+    singleton = _type_rng(sim)
+    draw = singleton[0]
+
+    def type_of(types):
+        """CompuCell3D's initCellType: type 1 without types, else one draw (also for one type)."""
+        return types[draw(0, len(types) - 1)] if types else 1
+
     for init in sim.model.initializers:
         if isinstance(init, PIFInitializerSpec):
             apply_pif(sim, init.path)
         elif isinstance(init, UniformInitializerSpec):
-            _apply_grid(sim, init.regions, blob=False)
+            _apply_grid(sim, init.regions, singleton, blob=False)
         elif isinstance(init, BlobInitializerSpec):
-            _apply_grid(sim, init.regions, blob=True, cell_sort=init.cell_sort_init)
-        else:  # pragma: no cover - the front end only produces the three above
+            _apply_grid(sim, init.regions, singleton, blob=True, cell_sort=init.cell_sort_init)
+            if init.engulfment is not None:
+                apply_engulfment(sim, init.engulfment)
+        elif isinstance(init, ispec.TubeInitializerSpec):
+            for r in init.regions:
+                (shapes.tube_cubes if r.cube else shapes.tube_wedges)(sim, r, type_of)
+        elif isinstance(init, ispec.PolygonInitializerSpec):
+            for r in init.regions:
+                shapes.polygon(sim, r, type_of)
+        elif isinstance(init, ispec.RandomFieldInitializerSpec):
+            field_builder.apply_random_field(sim, init)
+        elif isinstance(init, ispec.RandomBlobInitializerSpec):
+            field_builder.apply_random_blob(sim, init)
+        else:  # pragma: no cover - the front end only produces the specs above
             raise NotImplementedError(f"initializer {type(init).__name__} is not implemented yet")
+
+
+def apply_engulfment(sim, e) -> None:
+    """Every cell type 1, then by the coordinate of its last pixel in x, y, z loop order (x outermost,
+    as CompuCell3D's loop visits them): < cutoff bottom type, else top type."""
+    ids = sim.cells.alive_ids()
+    ids = ids[ids > 0]
+    for cid in ids:
+        sim.set_cell_type(int(cid), 1)
+    if e.axis is None:
+        return
+    g = np.asarray(sim.lattice.grid)                  # (nx, ny, nz)
+    flat = g.reshape(-1)                              # C order of (x, y, z): z fastest = CompuCell3D's loop
+    order = np.arange(flat.size)
+    last = np.full(int(flat.max()) + 1, -1, dtype=np.int64)
+    np.maximum.at(last, flat, order)
+    for cid in ids:
+        x, y, z = np.unravel_index(last[cid], g.shape)
+        coord = (x, y, z)[e.axis]
+        sim.set_cell_type(int(cid), e.bottom_type if coord < e.cutoff else e.top_type)
 
 
 def apply_pif(sim, path: str) -> dict[int, int]:
@@ -56,9 +100,9 @@ def _type_rng(sim):
     return (lambda a, b: int(rngmod.knuth_integer(st, a, b))), (lambda: float(rngmod.knuth_ratio(st)))
 
 
-def _apply_grid(sim, regions, blob: bool, cell_sort: bool = False) -> None:
+def _apply_grid(sim, regions, singleton, blob: bool, cell_sort: bool = False) -> None:
     nx, ny, nz = sim.lattice.dims
-    draw, ratio = _type_rng(sim)
+    draw, ratio = singleton
     made = []
     for r in regions:
         w, g = int(r.width), int(r.gap)
@@ -79,7 +123,7 @@ def _apply_grid(sim, regions, blob: bool, cell_sort: bool = False) -> None:
                     if not r.types:
                         t = 1                    # CompuCell3D's default type without <Types>
                     else:
-                        t = r.types[draw(0, len(r.types) - 1)] if len(r.types) > 1 else r.types[0]
+                        t = r.types[draw(0, len(r.types) - 1)]     # drawn also for one type
                     x1, y1, z1 = min(x0 + w, nx) - 1, min(y0 + w, ny) - 1, min(z0 + wz, nz) - 1
                     cid = sim.create_cell(t)
                     sim.set_pixels(sim.lattice.box_indices(x0, x1, y0, y1, z0, z1), cid)

@@ -187,6 +187,8 @@ class BlobInitializerSpec:
     # the legacy form's <CellSortInit>yes</CellSortInit>: each cell, in id order, becomes type 1 or 2
     # with probability 1/2 (CompuCell3D's generator) after the blob is laid out
     cell_sort_init: bool = False
+    # the legacy form's <Engulfment> (cpm.model.initializer_specs.Engulfment), applied after CellSortInit
+    engulfment: Any = None
 
 
 @dataclass

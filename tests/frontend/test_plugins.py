@@ -363,9 +363,8 @@ def test_legacy_blob_initializer_form_messages():
     assert "the legacy BlobInitializer form needs <Radius>" in one_error(
         model_xml(body='<Steppable Type="BlobInitializer"><Width>5</Width></Steppable>'))
     msg = one_error(model_xml(body='<Steppable Type="BlobInitializer"><Radius>4</Radius><Engulfment '
-                                   'BottomType="Body" TopType="Wall" EngulfmentCutoff="3" '
-                                   'EngulfmentCoordinate="x"/></Steppable>'))
-    assert "BlobInitializer <Engulfment> is not implemented yet" in msg
+                                   'BottomType="Body" TopType="Wall" EngulfmentCoordinate="x"/></Steppable>'))
+    assert "<Engulfment> needs the attribute EngulfmentCutoff=" in msg
     m = parse(model_xml(body='<Steppable Type="BlobInitializer"><Region><Center x="5" y="5" z="0"/>'
                              '<Radius>3</Radius><Types>Body</Types></Region><Width>4</Width></Steppable>'))
     assert any("top-level Width ignored because <Region> elements are given" in w for w in m.warnings)
