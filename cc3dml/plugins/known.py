@@ -31,7 +31,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "GlobalBoundaryPixelTracker": "GlobalBoundaryPixelTracker",
     "Mitosis": "Mitosis",
     "MitosisSimple": "MitosisSimple",
-    "OrientedContact": "OrientedContact",
     "OrientedGrowth": "OrientedGrowth",
     "OrientedGrowth2": "OrientedGrowth2",
     "PDESolverCaller": "PDESolverCaller",

@@ -36,7 +36,7 @@ EXPECTED_NOT_IMPLEMENTED = {
     "connectivity_global_fast_test_run": set(),
     "elongationFlexTest_test_run": set(),
     "elongationTest3D_test_run": set(),
-    "oriented-cellsort_test_run": {"OrientedContact"},
+    "oriented-cellsort_test_run": set(),
     "viscosity_test_run": {"Viscosity"},
 }
 

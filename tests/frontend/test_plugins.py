@@ -269,11 +269,11 @@ def test_unknown_plugin_with_suggestion():
 
 
 def test_not_implemented_plugin_is_reported_as_such():
-    e = errors(model_xml(body='<Plugin Name="OrientedContact"/><Plugin Name="Plasticity"/>'))
+    e = errors(model_xml(body='<Plugin Name="Polarization23"/><Plugin Name="Plasticity"/>'))
     assert e.only_not_implemented
-    assert e.not_implemented == ["OrientedContact", "Plasticity"]
-    assert e.messages()[0] == ("model.xml:10: /CompuCell3D/Plugin[@Name='OrientedContact']: plugin "
-                               "OrientedContact is a CompuCell3D plugin that is not implemented yet")
+    assert e.not_implemented == ["Polarization23", "Plasticity"]
+    assert e.messages()[0] == ("model.xml:10: /CompuCell3D/Plugin[@Name='Polarization23']: plugin "
+                               "Polarization23 is a CompuCell3D plugin that is not implemented yet")
     # mixed with a real error: still both reported, but not "only not implemented"
     e = errors(model_xml(body='<Plugin Name="Plasticity"/><Plugin Name="Volum"/>'))
     assert not e.only_not_implemented and len(e.real_errors) == 1 and e.spec is None
@@ -329,18 +329,18 @@ def test_adding_a_parser_is_one_registration(monkeypatch):
     from cc3dml.plugins.base import ElementParser
     monkeypatch.setattr(registry, "_BY_KIND", {k: dict(v) for k, v in registry._load().items()})
     monkeypatch.setattr(registry, "_CANONICAL", dict(registry._CANONICAL))
-    xml = model_xml(body='<Plugin Name="Viscosity"><Lambda x="-1" y="0" z="0"/></Plugin>')
-    assert errors(xml).not_implemented == ["Viscosity"]
+    xml = model_xml(body='<Plugin Name="SecretionLocalFlex"><Lambda x="-1" y="0" z="0"/></Plugin>')
+    assert errors(xml).not_implemented == ["SecretionLocalFlex"]
 
     def parse_ep(el, ctx):
         lam = ctx.first(el, "Lambda")
         return tuple(ctx.float_attr(lam, a) for a in "xyz")
 
-    registry.register(ElementParser(name="Viscosity", parse=parse_ep, requires=("CenterOfMass",)))
+    registry.register(ElementParser(name="SecretionLocalFlex", parse=parse_ep, requires=("CenterOfMass",)))
     m = parse(xml)
-    assert m.plugin("Viscosity").params == (-1.0, 0.0, 0.0)
+    assert m.plugin("SecretionLocalFlex").params == (-1.0, 0.0, 0.0)
     assert m.implicit == ["VolumeTracker", "CenterOfMass"]
-    assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "Viscosity"]
+    assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "SecretionLocalFlex"]
 
 
 def test_cell_orientation_params_dependencies_and_zero_energy_warning():
