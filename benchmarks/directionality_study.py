@@ -105,9 +105,9 @@ def _table(title, cols, rows):
 
 
 def report(a) -> int:
-    store = Journal(a.store)
+    held = Journal(a.store).load()
     settings = [s for p in PHASES for s in phase(p)]
-    got = S.collect(settings, store)
+    got = S.collect(settings, held)
     out = {"store": os.path.relpath(a.store, ROOT), "cc3d_424": CC3D_424, "settings": [], "pools": {},
            "comparisons": {}, "mirror": {}, "cc3d_424_tests": {}}
     for s in settings:
@@ -204,7 +204,13 @@ def report(a) -> int:
     trow = []
     base = S.Setting("hand-crafted-right", version="4.2.4", cycles=50, zone=200, runs=PER_ROTATION,
                      seed=SEEDS["hand-crafted-right"])
+    traj = S.collect([x for x in settings if x.cycles == 50 and x.zone == 200], held, "trajectory_vector")
+    tpool = {v: S.pool({x: w for x, w in traj.items() if x.version == v and not x.switches}) for v in VERSIONS}
+    for v in VERSIONS:
+        if f"T50_z200_{v}" in out["pools"] and len(tpool[v]) > 1:
+            out["pools"][f"T50_z200_{v}"]["trajectory_window"] = S.summary(tpool[v])
     for name, v in (("pooled rotations", pools.get("T50_z200_4.2.4")), ("right-facing only", got.get(base)),
+                    ("pooled rotations, figure-script window", tpool["4.2.4"]),
                     ("pooled rotations, 4.8", pools.get("T50_z200_4.8"))):
         if v is None or len(v) < 3:
             continue
@@ -217,6 +223,22 @@ def report(a) -> int:
            "difference under H0, two-sided p, the difference detected with 80 % power (α = 0.05), power at the "
            "observed difference", ["our pool", "statistic", "N ours", "ours", "CC3D 4.2.4", "diff", "SE", "p",
                                   "mdd 80 %", "power"], trow)
+    # the paper's rotation rows judged as cpm reproduce --pool judges them (cpm.cli.reproduce.sampling_check)
+    from cpm.cli import reproduce as RP
+    vrow = []
+    for key, pv in pools.items():
+        q = out["pools"][key]
+        if q["T"] != 50 or "+" in q["semantics"] or len(pv) < RP.MIN_POOL:
+            continue
+        for rk in ("right-5", "hand-up"):
+            paper = RP.PAPER[rk]
+            cD, cS = RP.sampling_check(pv, paper, "D"), RP.sampling_check(pv, paper, "sigma")
+            out.setdefault("paper_rows", {})[f"{key}: {rk}"] = {"D": cD, "sigma": cS}
+            ref = "D 44.0, σ 14.2" if rk == "right-5" else "D ≥ 44.0, σ ≤ 15.7 (each rotation)"
+            vrow.append((q["zone"], q["semantics"], len(pv), ref, f"{cD['p']:.3f}", f"{cS['p']:.3f}",
+                         "consistent" if cD["ok"] and cS["ok"] else "**not consistent**"))
+    _table(f"The paper's hand-crafted rows under the sampling-distribution rule (p: D, σ; not consistent at p < "
+           f"{RP.IMPROBABLE}); T = 50", ["zone", "semantics", "pool", "paper", "p D", "p σ", "verdict"], vrow)
     if not a.no_json:
         os.makedirs(os.path.dirname(a.json), exist_ok=True)
         with open(a.json, "w") as f:

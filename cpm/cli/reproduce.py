@@ -7,9 +7,15 @@ T = 50 cycles, K = 10 runs (``--quick``: T = 10, K = 4).  The runs go through cp
 runner (cpm/tasks.py): each run's result is kept in DIR/runs/ as it arrives and each row's in
 DIR/rows/ as soon as its runs are done, so an interrupted reproduction (Ctrl-C, SIGKILL) resumes
 where it stopped with the same numbers (``--fresh`` recomputes).  :func:`assess` computes the
-verdicts and trend checks from the rows; :func:`render_report` only writes them.  DIR/report.md holds the table (our D and σ with 95 %
-bootstrap confidence intervals over runs, the paper's numbers, a verdict per row), the trend
-checks, the connectivity measurement and the figures (DIR/figures/).
+verdicts and trend checks from the rows; :func:`render_report` only writes them.  DIR/report.md
+holds the table (our D and σ with 95 % bootstrap confidence intervals over runs, the paper's
+numbers, a verdict per row), the trend checks, the connectivity measurement and the figures
+(DIR/figures/).
+
+Verdicts (:func:`sampling_check`): the paper's numbers are K = 10 statistics, so each is placed
+in the sampling distribution of the K = 10 statistic resampled from a pool of our runs: a
+study's large pool with ``--pool`` (benchmarks/directionality_study.py writes one), else the
+row's own K runs; "not consistent" only when p < :data:`IMPROBABLE`.
 """
 from __future__ import annotations
 
@@ -279,45 +285,6 @@ def _paper_text(p, scale_D=1.0):
             return f"≤ {p['sigma_deg_max']}"
         return "—"
     return d_text(), s_text()
-
-
-def _check(value, ci, p, kind, scale=1.0):
-    """(ok, text) for one statistic against the paper's point / range / bound."""
-    lo, hi = ci
-    if kind == "D":
-        point, rng, bmin, bmax = p.get("D_um"), p.get("D_um_range"), p.get("D_um_min"), None
-    else:
-        point, rng, bmin, bmax = p.get("sigma_deg"), p.get("sigma_deg_range"), None, p.get("sigma_deg_max")
-    unit = "µm" if kind == "D" else "°"
-    name = "D" if kind == "D" else "σ"
-    if point is not None:
-        ref = point * scale
-        ok = lo <= ref <= hi
-        diff = value - ref
-        rel = f", {100 * diff / ref:+.0f} %" if ref else ""
-        if ok:
-            return True, f"{name} consistent (paper {ref:.1f}{unit} inside our CI; ours {diff:+.1f}{unit}{rel})"
-        side = "below" if hi < ref else "above"
-        gap = (ref - hi) if hi < ref else (lo - ref)
-        return False, (f"{name} not consistent: ours {value:.1f}{unit} vs paper {ref:.1f}{unit} "
-                       f"({diff:+.1f}{unit}{rel}); our CI lies {gap:.1f}{unit} {side} it")
-    if rng is not None:
-        a, b = rng[0] * scale, rng[1] * scale
-        ok = hi >= a and lo <= b
-        if ok:
-            return True, f"{name} consistent with the paper's range {a:.1f}–{b:.1f}{unit}"
-        gap = a - hi if hi < a else lo - b
-        return False, f"{name} outside the paper's range {a:.1f}–{b:.1f}{unit} by {gap:.1f}{unit} (CI {lo:.1f}–{hi:.1f})"
-    if bmin is not None:
-        ref = bmin * scale
-        ok = hi >= ref
-        return ok, (f"{name} consistent with ≥ {ref:.1f}{unit}" if ok else
-                    f"{name} below the paper's ≥ {ref:.1f}{unit}: CI upper end {hi:.1f}{unit} ({hi - ref:+.1f}{unit})")
-    if bmax is not None:
-        ok = lo <= bmax
-        return ok, (f"{name} consistent with ≤ {bmax:.1f}{unit}" if ok else
-                    f"{name} above the paper's ≤ {bmax:.1f}{unit}: CI lower end {lo:.1f}{unit} ({lo - bmax:+.1f}{unit})")
-    return True, ""
 
 
 PAPER_K = 10                      # the paper's runs per row
