@@ -22,7 +22,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "ClusterSurfaceTracker": "ClusterSurfaceTracker",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
     "ContactOrientation": "ContactOrientation",
-    "ConvergentExtension": "ConvergentExtension",
     "Curvature": "Curvature",
     "CurvatureCalculator": "CurvatureCalculator",
     "Elasticity": "Elasticity",

@@ -56,6 +56,12 @@ class Semantics:
             return self.length_constraint_precision_override
         return self.version <= (4, 4, 0)
 
+    @property
+    def inertia_ecc_from_new_cell(self) -> bool:
+        """≤ 4.2.4: MomentOfInertia's 2D orientation update gave the cell losing a pixel the
+        eccentricity of the cell gaining it (fixed in 4.2.5, commit 20a2003d)."""
+        return self.version < (4, 2, 5)
+
     def rng_kind(self, requested) -> str:
         """'mt' (std::mt19937) or 'knuth' (Legacy).  MersenneTwister exists from 4.3.0."""
         if requested == "Legacy":

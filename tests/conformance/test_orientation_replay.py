@@ -17,22 +17,29 @@ from tests.conftest import CONFORMANCE
 
 pytestmark = pytest.mark.skipif(not CONFORMANCE.exists(), reason="conformance data not available")
 
-# scene: (model file inside the scene folder, recorded rows, terms compared)
+# scene: (model file inside the scene folder, CompuCell3D version, recorded rows, terms compared).
+# ConvergentExtension's trace was recorded on 2020-12-12 (CompuCell3D's repository), before 4.2.5
+# changed MomentOfInertia's eccentricity update (Semantics.inertia_ecc_from_new_cell); its bare
+# .xml would otherwise get the newest semantics.
 SCENES = {
-    "oriented-cellsort_test_run": ("Simulation/oriented-cellsort.xml", 1546, {"OrientedContact", "Volume"}),
+    "oriented-cellsort_test_run": ("Simulation/oriented-cellsort.xml", None, 1546, {"OrientedContact", "Volume"}),
+    "ConvergentExtension_test_run": ("Simulation/ConvergentExtension.xml", "4.2.4", 1002,
+                                     {"Contact", "ConvergentExtansion", "LengthConstraint", "Volume"}),
 }
 
 
-def replay_scene(name):
-    rel, rows, terms = SCENES[name]
+def replay_scene(name, version="scene"):
+    rel, scene_version, rows, terms = SCENES[name]
     d = CONFORMANCE / name
     if not (d / rel).exists():
         pytest.skip(f"conformance scene not found at {d / rel}")
     model = load_model(d / rel, base_dir=str(d))
     assert model.not_implemented == []
-    sim = Simulation(model, sampler="exact")
+    sim = Simulation(model, sampler="exact", cc3d_version=scene_version if version == "scene" else version)
     sim.initialize()
     res = replay(sim, read_trace(d / "potts_data_output.csv"), energy_tol={t: 1e-6 for t in terms})
+    if version != "scene":
+        return res
     assert res.mismatch is None, res.mismatch
     assert res.rows == res.checked == rows
     assert not res.missing_terms and not res.extra_terms
@@ -43,3 +50,11 @@ def replay_scene(name):
 @pytest.mark.parametrize("name", list(SCENES))
 def test_replay_matches_compucell3d(name):
     replay_scene(name)
+
+
+def test_convergent_extension_trace_needs_the_old_eccentricity_rule():
+    """With 4.2.5+'s MomentOfInertia (each cell its own eccentricity; 4.4.0 keeps LengthConstraint's
+    float32 formula of the recording) the trace is not reproduced: the first row reading a cell
+    that lost a pixel differs (row 10: 11.41 recorded)."""
+    res = replay_scene("ConvergentExtension_test_run", version="4.4.0")
+    assert res.mismatch is not None and "row 10 " in res.mismatch and "ConvergentExtansion" in res.mismatch

@@ -21,15 +21,13 @@ from cpm.model.spec import PluginSpec
 from cpm.neighbors import offsets
 from cpm.simulation import Simulation
 from cpm.trackers.inertia import tensor
-from tests.helpers import _random_table, fill_random_cells, make_model, random_copy, volume
+from tests.energy.reference_walk import Ill, walk
+from tests.helpers import _random_table, fill_random_cells, make_model, volume
 
 EPS = np.finfo(float).eps
 GEOMS = [((18, 17, 1), ("NoFlux",) * 3), ((9, 8, 7), ("NoFlux",) * 3)]
 ALPHA = 0.7
 
-
-class Ill(Exception):
-    """The reference meets an ill-conditioned axis."""
 
 
 def _pixels(sim, c):
@@ -133,26 +131,8 @@ def _sim(dims, bnd, order=2):
 @pytest.mark.parametrize("geom", GEOMS, ids=["2D", "3D"])
 def test_delta_matches_pixel_recomputation(geom):
     sim, term, col, J = _sim(*geom)
-    rs = np.random.RandomState(11)
-    checked = ill = 0
-    while checked + ill < 200:
-        c = random_copy(sim, rs)
-        if c is None:
-            continue
-        src, tgt = c
-        new, old = int(sim.lattice.field[src]), int(sim.lattice.field[tgt])
-        if new == old:
-            continue
-        _, per_term = sim.delta_energy(tgt, new)
-        try:
-            expect = reference_delta(sim, tgt, new, J, term.params.neighbor_order)
-        except Ill:
-            ill += 1
-        else:
-            assert per_term[col] == pytest.approx(expect, rel=1e-7, abs=1e-7), (tgt, new, old)
-            checked += 1
-        if rs.rand() < 0.5 and sim.cells.ci[old, VOLUME] > 1:
-            sim.set_pixels([tgt], new)   # move on: the incremental tensor follows the writes
+    order = term.params.neighbor_order
+    checked, ill, nonzero = walk(sim, col, lambda t, w: reference_delta(sim, t, w, J, order), seed=11, tol=1e-7)
     assert ill <= 50, ill
 
 

@@ -16,7 +16,7 @@ EXPECTED_NOT_IMPLEMENTED = {
     "ContactLocalProductExampleCustomFunction_test_run": set(),
     "ContactLocalProductExample_test_run": set(),
     "ContactMultiCad_test_run": set(),
-    "ConvergentExtension_test_run": {"ConvergentExtension"},
+    "ConvergentExtension_test_run": set(),
     "Curvature_test_run": {"LatticeType Hexagonal", "Curvature"},
     "ExternalPotential_test_run": set(),
     "FocalPointPlasticityAnchorsPython_test_run": set(),
