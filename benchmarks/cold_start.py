@@ -116,6 +116,39 @@ def warm_speed(old: str, rounds: int) -> dict:
     return res
 
 
+def cold_suite(shared: Path, venv: bool) -> dict:
+    """The README's test command in a fresh clone of this repository's HEAD with an empty kernel
+    cache (fresh CPM_CACHE_DIR and NUMBA_CACHE_DIR; a fresh clone has no ``__pycache__``):
+    wall and CPU seconds (children's user+system) and pytest's closing line.  ``venv``: the
+    README's developer set-up in a new virtual environment first (timed apart); else this
+    Python with PYTHONPATH = the clone."""
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        clone = tmp / "clone"
+        subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+        head = subprocess.run(["git", "-C", str(clone), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True).stdout.strip()
+        env = dict(os.environ, CPM_CACHE_DIR=str(tmp / "cpm"), NUMBA_CACHE_DIR=str(tmp / "numba"),
+                   CPM_SHARED=str(shared))
+        env.pop("CPM_KERNEL", None)
+        py = sys.executable
+        out = {"commit": head, "venv": venv}
+        if venv:
+            r = timed(["bash", "-c", 'python3 -m venv .venv && . .venv/bin/activate && '
+                       'python3 -m pip install -q -e ".[test,sbml,viewer]"'], env, clone)
+            out["setup"] = r
+            py = str(clone / ".venv" / "bin" / "python3")
+        else:
+            env["PYTHONPATH"] = str(clone)
+        load0 = os.getloadavg()
+        c0, t0 = _children_cpu(), time.perf_counter()
+        p = subprocess.run([py, "-m", "pytest", "-q"], env=env, cwd=clone, capture_output=True, text=True)
+        out.update(wall_s=time.perf_counter() - t0, cpu_s=_children_cpu() - c0, rc=p.returncode,
+                   load_before=load0, load_after=os.getloadavg(),
+                   summary=(p.stdout.strip().splitlines() or [""])[-1], head=p.stdout[:2000])
+        return out
+
+
 def _eval_s(d) -> str:
     for k in ("jobs_1_s", "median_s", "s1"):
         if isinstance(d, dict) and k in d:
@@ -131,6 +164,11 @@ def main(argv=None) -> int:
     ap.add_argument("--rounds", type=int, default=2, help="timed warm-speed rounds per tree")
     ap.add_argument("--skip-cold", action="store_true")
     ap.add_argument("--skip-warm-speed", action="store_true")
+    ap.add_argument("--suite", action="store_true",
+                    help="only the cold test suite: the README's test command in a fresh clone, empty caches")
+    ap.add_argument("--venv", action="store_true", help="--suite: the README's set-up in a fresh venv first")
+    ap.add_argument("--shared", default=os.environ.get("CPM_SHARED", str(ROOT.parent / "shared")),
+                    help="--suite: the shared folder (conformance data) for the clone")
     ap.add_argument("--json", default="out/bench/cold_start.json")
     a = ap.parse_args(argv)
     models = {"cellsort": ROOT / "models/cellsort/cellsort.xml", "protocell": ROOT / "models/protocell/protocell.cc3d"}
@@ -140,6 +178,16 @@ def main(argv=None) -> int:
     else:
         print("no --scene3d / $CPM_COLD_START_3D: the 3D scene is skipped", file=sys.stderr)
     out = {"benchmark": "cold_start", "machine": machine(), "note": "machine possibly shared: see cpu_s"}
+    if a.suite:
+        print("the README's test command, fresh clone, empty kernel cache:", flush=True)
+        r = out["cold_suite"] = cold_suite(Path(a.shared), a.venv)
+        if "setup" in r:
+            print(f"  set-up (fresh venv): wall {r['setup']['wall_s']:.0f} s", flush=True)
+        print(f"  {r['summary']}\n  wall {r['wall_s'] / 60:.1f} min, CPU {r['cpu_s'] / 60:.1f} min, "
+              f"load average before {r['load_before'][0]:.1f}, after {r['load_after'][0]:.1f}", flush=True)
+        write_json(a.json, out)
+        print(f"JSON: {a.json}")
+        return 0 if r["rc"] == 0 else 1
     if not a.skip_cold:
         print("first `cpm run --steps 10` on an empty cache (wall / CPU seconds):", flush=True)
         out["cold"] = cold_scenarios(models, ROOT)

@@ -13,6 +13,56 @@ import pytest
 
 os.environ.setdefault("CPM_KERNEL", "generic")
 
+
+def pytest_configure(config):
+    """The whole suite (no test paths given, e.g. the README's ``python3 -m pytest -q``) runs on
+    one pytest-xdist worker per core unless ``-n`` says otherwise (``-n 0``: one process); a run
+    of chosen files stays in one process (no worker start-up)."""
+    if hasattr(config, "workerinput") or not _whole_suite(config) or not config.pluginmanager.hasplugin("xdist"):
+        return
+    if config.getoption("numprocesses", None) is not None or config.getoption("usepdb", False) \
+            or config.getoption("collectonly", False):
+        return
+    n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if n >= 2:
+        config.option.numprocesses = n
+        config.option.dist = "load"
+        config.option.tx = ["popen"] * n
+
+
+def pytest_sessionstart(session):
+    """A whole-suite run (no test paths given) on a kernel cache without the generic kernels:
+    compile them first, one process per kernel (``cpm warmup --queries --jobs 3``), so that the
+    test processes (pytest-xdist workers, ``cpm run`` subprocesses) load them from the cache
+    instead of each compiling them again.  Runs once, in the controller (xdist workers skip
+    it); a narrower run compiles what it uses, as it goes."""
+    import subprocess
+    import sys
+    import time
+    cfg = session.config
+    if hasattr(cfg, "workerinput") or not _whole_suite(cfg):
+        return
+    from cpm.cli.warmup import KERNELS, all_compiled
+    if all_compiled(queries=True):
+        return
+    t0 = time.perf_counter()
+    p = subprocess.run([sys.executable, "-m", "cpm.cli", "warmup", "--queries", "--jobs", str(len(KERNELS))],
+                       cwd=ROOT, capture_output=True, text=True)
+    tw = cfg.pluginmanager.get_plugin("terminalreporter")
+    msg = (f"cpm: compiled the {len(KERNELS)} generic kernels for the tests in {time.perf_counter() - t0:.0f} s"
+           if p.returncode == 0 else f"cpm: compiling the generic kernels failed:\n{p.stderr[-3000:]}")
+    if tw is not None:
+        tw.write_line(msg)
+    else:
+        print(msg)
+
+
+def _whole_suite(cfg) -> bool:
+    """No test paths on the command line (pytest's testpaths), or only the tests folder/root."""
+    if getattr(cfg, "args_source", None) == pytest.Config.ArgsSource.TESTPATHS:
+        return True
+    return all(Path(a).resolve() in (ROOT, ROOT / "tests") for a in cfg.args)
+
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"
 if not SHARED.exists():  # CI clones next to a copy of shared/

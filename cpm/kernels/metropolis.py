@@ -262,7 +262,7 @@ def _sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
     copies as one call per MCS."""
     for m in range(n_mcs):
         mcs_hooks(mcs0 + m, S, TP)
-        _sweep_exact(n_attempts, 0, S, TP, A, rng, out, trace, stats)
+        _sweep_exact(n_attempts, int64(0), S, TP, A, rng, out, trace, stats)   # int64: not a second compile for Literal[int](0)
 
 
 def _sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):

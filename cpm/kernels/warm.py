@@ -18,10 +18,24 @@ from pathlib import Path
 import numpy as np
 
 
-def compile_entry_points(K, sampler: str, S, TP, A, rng_state, term_out, full: bool = False) -> None:
+def compile_entry_points(K, sampler: str, S, TP, A, rng_state, term_out, full: bool = False,
+                         locked: bool = False) -> None:
     """Compile (or load) ``K``'s entry points for these argument types (``rebuild_boundary`` too
     for the boundary sampler).  ``full`` also compiles ``evaluate`` and ``constraint_value``
-    (Python-side queries: ``Simulation.delta_energy``, trace replay)."""
+    (Python-side queries: ``Simulation.delta_energy``, trace replay).  A module no process has
+    compiled yet is compiled under its compile lock (``compose.compiling``: a second process
+    waits, then loads), and marked compiled; ``locked``: the caller holds the lock."""
+    from cpm.kernels import compose
+    digest = K.DIGEST
+    if locked or compose.is_compiled(digest):
+        _compile(K, sampler, S, TP, A, rng_state, term_out, full)
+        return
+    with compose.compiling(digest):
+        _compile(K, sampler, S, TP, A, rng_state, term_out, full)
+        compose.mark_compiled(digest)
+
+
+def _compile(K, sampler, S, TP, A, rng_state, term_out, full) -> None:
     import numba
     K.set_pixels(np.zeros(0, dtype=np.int64), np.int32(0), S, TP)
     stats = np.zeros(4, dtype=np.int64)
@@ -58,18 +72,10 @@ def stand_in(obj):
 def spawn(digest: str, module_path: Path, sampler: str, S, TP, A, rng_state, term_out) -> bool:
     """Compile module ``digest`` in a detached low-priority process (at most one per digest
     at a time: a lock file).  Returns False when one is already running."""
-    from cpm.kernels.compose import _cache_dir
-    d = _cache_dir()
-    lock = d / f"k_{digest}.compiling"
-    try:
-        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-    except FileExistsError:
-        import time
-        if time.time() - lock.stat().st_mtime < 1800:      # a compile older than 30 min died
-            return False
-        lock.unlink(missing_ok=True)
-        return spawn(digest, module_path, sampler, S, TP, A, rng_state, term_out)
-    os.close(fd)
+    from cpm.kernels import compose
+    d = compose._cache_dir()
+    if not compose.try_lock(digest):
+        return False
     args = d / f"k_{digest}.args.pkl"
     tmp = args.with_suffix(f".{os.getpid()}.tmp")
     with open(tmp, "wb") as f:
@@ -78,8 +84,14 @@ def spawn(digest: str, module_path: Path, sampler: str, S, TP, A, rng_state, ter
     root = str(Path(__file__).resolve().parents[2])            # the folder holding the cpm package
     env = dict(os.environ, CPM_KERNEL="specialised",
                PYTHONPATH=os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH")) if p))
-    subprocess.Popen([sys.executable, "-m", "cpm.kernels.warm", str(args)], env=env, start_new_session=True,
-                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        p = subprocess.Popen([sys.executable, "-m", "cpm.kernels.warm", str(args)], env=env, start_new_session=True,
+                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    except BaseException:
+        compose.unlock(digest)
+        raise
+    if getattr(p, "pid", None):
+        compose.set_lock_owner(digest, p.pid)     # the lock lives as long as the compiling process
     return True
 
 
@@ -94,11 +106,11 @@ def main(argv=None) -> int:
         with open(path, "rb") as f:
             digest, module_path, sampler, S, TP, A, rng_state, term_out = pickle.load(f)
         mod = compose.import_path(digest, module_path)
-        compile_entry_points(mod, sampler, S, TP, A, rng_state, term_out)
+        compile_entry_points(mod, sampler, S, TP, A, rng_state, term_out, locked=True)
         compose.mark_compiled(digest)
     finally:
         path.unlink(missing_ok=True)
-        (compose._cache_dir() / f"k_{path.name.split('.')[0][2:]}.compiling").unlink(missing_ok=True)
+        compose.unlock(path.name.split('.')[0][2:])
     return 0
 
 

@@ -132,3 +132,33 @@ def test_cpm_warmup_compiles_and_marks_the_generic_kernel(capsys):
     out = capsys.readouterr()
     assert "1 generic kernel(s) ready" in out.out and "boundary sampler" in out.err
     assert compose.is_compiled(compose.generic_digest("boundary", "fast")[0])
+
+
+def test_one_process_compiles_a_kernel_at_a_time(monkeypatch, tmp_path):
+    """compose's compile lock: taken by one live process at a time, waited for by the others
+    (load_generic, compile_entry_points), taken over when its process is gone."""
+    import subprocess
+    import sys
+    monkeypatch.setattr(compose, "_cache_dir", lambda: tmp_path)
+    holder = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        assert compose.try_lock("d1", pid=holder.pid)
+        assert not compose.try_lock("d1")                         # held by a live process
+        assert compose.wait_unlocked("d1", timeout=0.5) >= 0.5    # still held after the timeout
+    finally:
+        holder.kill()
+        holder.wait()
+    assert compose.wait_unlocked("d1", timeout=5) < 5             # its process is gone: stale
+    with compose.compiling("d1") as waited:                       # taken over
+        assert waited < 5 and compose._lock_path("d1").read_text() == str(__import__("os").getpid())
+    assert not compose._lock_path("d1").exists()
+
+
+def test_load_generic_waits_for_a_compile_in_another_process(monkeypatch):
+    waited = []
+    monkeypatch.setattr(compose, "is_compiled", lambda d: False)
+    monkeypatch.setattr(compose, "_loaded", {})
+    monkeypatch.setattr(compose, "wait_unlocked", lambda d, timeout=0: waited.append(d))
+    monkeypatch.setattr(compose, "_load", lambda d, src: d)
+    assert compose.load_generic("boundary", "fast") == compose.generic_digest("boundary", "fast")[0]
+    assert waited == [compose.generic_digest("boundary", "fast")[0]]
