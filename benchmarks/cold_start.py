@@ -4,6 +4,7 @@ this tree against an older commit checked out beside it (``git worktree``), inte
 
     python benchmarks/cold_start.py --scene3d DIR_OR_CC3D [--old a27246c] [--json out/bench/cold_start.json]
         [--skip-warm-speed] [--skip-cold]
+    python benchmarks/cold_start.py --suite [--venv] [--shared DIR]
 
 ``--scene3d`` (or $CPM_COLD_START_3D): a 3D scene, e.g. CompuCell3D's elongationTest3D
 conformance project.  "Empty cache" = fresh CPM_CACHE_DIR *and* NUMBA_CACHE_DIR (numba's
@@ -15,6 +16,8 @@ Scenarios (each in its own empty cache):
   the generic kernels, started by the first run, has finished: the table says how long
   the script waited for it before the second model);
 - each row also gives the second run (the specialised kernel compiled in the background).
+``--suite``: only the cold test suite, the README's test command in a fresh clone of HEAD with
+empty caches (``--venv``: after the README's set-up in a new virtual environment).
 Warm speed: ``benchmarks/peer_scene.py --quick`` and ``benchmarks/protocell_eval.py --quick``
 of both trees, alternating, CPM_KERNEL=specialised (the kernel runs are timed on).
 The machine may be shared: CPU seconds are given beside wall seconds.
@@ -145,7 +148,8 @@ def cold_suite(shared: Path, venv: bool) -> dict:
         p = subprocess.run([py, "-m", "pytest", "-q"], env=env, cwd=clone, capture_output=True, text=True)
         out.update(wall_s=time.perf_counter() - t0, cpu_s=_children_cpu() - c0, rc=p.returncode,
                    load_before=load0, load_after=os.getloadavg(),
-                   summary=(p.stdout.strip().splitlines() or [""])[-1], head=p.stdout[:2000])
+                   summary=(p.stdout.strip().splitlines() or [""])[-1], head=p.stdout[:2000],
+                   tail=(p.stdout + p.stderr)[-4000:])
         return out
 
 

@@ -49,8 +49,9 @@ def pytest_sessionstart(session):
     p = subprocess.run([sys.executable, "-m", "cpm.cli", "warmup", "--queries", "--jobs", str(len(KERNELS))],
                        cwd=ROOT, capture_output=True, text=True)
     tw = cfg.pluginmanager.get_plugin("terminalreporter")
+    each = "; ".join(ln.split("] ", 1)[-1] for ln in p.stderr.splitlines() if ln.startswith("[#"))
     msg = (f"cpm: compiled the {len(KERNELS)} generic kernels for the tests in {time.perf_counter() - t0:.0f} s"
-           if p.returncode == 0 else f"cpm: compiling the generic kernels failed:\n{p.stderr[-3000:]}")
+           f" ({each})" if p.returncode == 0 else f"cpm: compiling the generic kernels failed:\n{p.stderr[-3000:]}")
     if tw is not None:
         tw.write_line(msg)
     else:
