@@ -242,7 +242,7 @@ class CellG:
     def extraAttribPtr(self):
         """The handle CompuCell3D's plugin data accessors take: ``accessor.get(cell.extraAttribPtr)``
         (AdhesionFlex, ContactLocalProduct, ContactMultiCad)."""
-        from cpm.energy.cell_vectors import ExtraAttribPtr
+        from .facades.cell_data import ExtraAttribPtr
         return ExtraAttribPtr(self._id)
 
     for _n in NOT_PROVIDED:

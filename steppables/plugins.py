@@ -10,15 +10,19 @@ same objects.
 
 Where the object comes from (:func:`plugin_object`):
 
-1. the descriptor's ``facade(session, term)`` (term: the engine term of that name in
-   ``sim.terms``, None for trackers): CompuCell3D's plugin methods over the engine's data,
-   e.g. :class:`NeighborTrackerPlugin` answering from the lattice (declaring a tracker costs
-   nothing per copy; a query costs one pass over the lattice, cached until it changes).  An
-   object with ``set_cell_resolver(fn)`` is given the id -> CellG view function, so the cells
-   it hands back (FPP's ``neighborAddress`` ...) are the steppables' cells;
-2. without a facade, the engine term itself (LengthConstraint's ``setLengthConstraintData``);
-3. otherwise a :class:`LoadedPlugin` placeholder whose methods raise NotImplementedError
+1. for a plugin with an engine term (the term of that name in ``sim.terms``) and a
+   descriptor ``facade``: the term's one facade, :func:`steppables.facades.of` (CompuCell3D's
+   plugin methods over the term's tables, ``steppables/facades/<term module>.py``; shared by
+   every session over that term);
+2. for a tracker (no term): the descriptor's ``facade(session, None)``, e.g.
+   :class:`NeighborTrackerPlugin` answering from the lattice (declaring a tracker costs nothing
+   per copy; a query costs one pass over the lattice, cached until it changes);
+3. a term without a facade: the engine term itself (it has no CompuCell3D methods);
+4. otherwise a :class:`LoadedPlugin` placeholder whose methods raise NotImplementedError
    naming the plugin.
+
+An object with ``set_cell_resolver(fn)`` is given the session's id -> CellG view function, so
+the cells it hands back (FPP's ``neighborAddress`` ...) are the steppables' cells.
 """
 from __future__ import annotations
 
@@ -27,6 +31,7 @@ from collections import defaultdict
 import numpy as np
 
 from cpm.model import plugins as descriptors_
+from . import facades
 from .cells import NotSupportedYet, cell_id_of, lattice_key
 from .field import Point3D
 
@@ -74,7 +79,7 @@ def plugin_object(session, name: str):
         d = descriptors_.get(name)
         term = next((t for t in sim.terms if t.name == name), None)
         if d is not None and d.facade:
-            obj = descriptors_.resolve(d.facade)(session, term)
+            obj = facades.of(term, session) if term is not None else descriptors_.resolve(d.facade)(session, None)
         elif term is not None:
             obj = term
         else:
@@ -83,11 +88,6 @@ def plugin_object(session, name: str):
             obj.set_cell_resolver(session.inventory.view)      # cells handed back are CellG views
     cache[name] = obj
     return obj
-
-
-def term_plugin(session, term):
-    """Facade of a term that builds its CompuCell3D plugin object itself (``python_plugin``)."""
-    return term.python_plugin(session.sim)
 
 
 class LoadedPlugin:

@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import TYPE
-from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
+from cpm.energy.cell_vectors import VectorContactTerm
 from cpm.kernels.generic import Slot, F4, F8, I8
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
@@ -95,7 +95,6 @@ class AdhesionFlexTerm(VectorContactTerm):
         self.cfg = np.array([self.nmol], dtype=np.int64)
         self.vec.assign(0, [0.0] * self.nmol)          # Medium: zeros, one per molecule (update())
         self.initialized = False
-        self.plugin = AdhesionFlexPlugin(self)
 
     def _pack(self):
         return (self.vec.values, self.B, self.off, self.dist, self.flat, self.margin, self.code, self.consts,
@@ -146,152 +145,6 @@ class AdhesionFlexTerm(VectorContactTerm):
             for j in range(self.nmol):
                 e -= self.formula_value(float(values[a, i]), float(values[b, j])) * self.B[i, j]
         return e
-
-
-class AdhesionFlexPlugin:
-    """``self.adhesionFlexPlugin``: CompuCell3D's AdhesionFlexPlugin methods.  Cells are CellG
-    views or ids; ``None`` is Medium only where CompuCell3D accepts it (getters give
-    ``ERROR_DENSITY``, setters do nothing).  Densities are stored as float32.
-
-    Where CompuCell3D reads or writes past the end of a cell's vector (undefined behaviour
-    there): ``setAdhesionMoleculeDensity`` by name grows the vector with zeros, and
-    ``getAdhesionMoleculeDensity`` by name reads 0; the by-index and whole-vector methods keep
-    CompuCell3D's checks (ignored write, ``ERROR_DENSITY``, same-size-only assignment)."""
-
-    def __init__(self, term: AdhesionFlexTerm):
-        self._t = term
-
-    def __repr__(self):
-        return f"<AdhesionFlexPlugin molecules={self._t.molecules}>"
-
-    # ---- helpers
-    def _index(self, name):
-        return self._t.index.get(str(name))
-
-    def _vec(self):
-        return self._t.vec
-
-    # ---- molecule names and binding parameters
-    def getAdhesionMoleculeNameVec(self):
-        return list(self._t.molecules)
-
-    def getBindingParameterArray(self):
-        n = self._t.nmol
-        return [[float(self._t.B[i, j]) for j in range(n)] for i in range(n)]
-
-    def setBindingParameterDirect(self, moleculeName1, moleculeName2, parameter):
-        i, j = self._index(moleculeName1), self._index(moleculeName2)
-        for name, k in ((moleculeName1, i), (moleculeName2, j)):
-            if k is None:
-                raise ValueError(f"setBindingParameterDirect: molecule name:{name} not found! "
-                                 f"(molecules: {', '.join(self._t.molecules)})")
-        self.setBindingParameterByIndexDirect(i, j, parameter)
-
-    def setBindingParameterByIndexDirect(self, _idx1, _idx2, parameter):
-        i, j = int(_idx1), int(_idx2)
-        n = self._t.nmol
-        if not (0 <= i < n and 0 <= j < n):
-            raise IndexError(f"setBindingParameterByIndexDirect: molecule indices must be in 0..{n - 1}, "
-                             f"got {i}, {j}")
-        self._t.B[i, j] = float(parameter)
-        self._t.B[j, i] = float(parameter)
-
-    # ---- per-cell densities
-    def setAdhesionMoleculeDensity(self, cell, moleculeName, density):
-        if cell is None:
-            return
-        k = self._index(moleculeName)
-        if k is not None:           # an unknown molecule name is ignored, as in CompuCell3D
-            self._t.repack(self._vec().assign_value(cell_id(cell), k, density))
-
-    def setAdhesionMoleculeDensityByIndex(self, cell, _idx, density):
-        if cell is None:
-            return
-        self._vec().set(cell_id(cell), int(_idx), density)     # outside the vector: ignored
-
-    def setAdhesionMoleculeDensityVector(self, cell, _denVec):
-        c = cell_id(cell, "setAdhesionMoleculeDensityVector")
-        vec = list(_denVec)
-        if len(vec) == self._vec().length(c):   # only a vector of the same size is assigned
-            self._t.repack(self._vec().assign(c, vec))
-
-    def assignNewAdhesionMoleculeDensityVector(self, cell, _denVec):
-        self._t.repack(self._vec().assign(cell_id(cell, "assignNewAdhesionMoleculeDensityVector"), list(_denVec)))
-
-    def getAdhesionMoleculeDensity(self, cell, moleculeName):
-        k = self._index(moleculeName)
-        if cell is None or k is None:
-            return ERROR_DENSITY
-        return self._vec().value(cell_id(cell), k)
-
-    def getAdhesionMoleculeDensityByIndex(self, cell, _idx):
-        if cell is None:
-            return ERROR_DENSITY
-        return self._vec().value(cell_id(cell), int(_idx), ERROR_DENSITY)
-
-    def getAdhesionMoleculeDensityVector(self, cell):
-        if cell is None:
-            return [ERROR_DENSITY]
-        return self._vec().get(cell_id(cell))
-
-    # ---- Medium
-    def setMediumAdhesionMoleculeDensity(self, moleculeName, density):
-        k = self._index(moleculeName)
-        if k is not None:
-            self._t.repack(self._vec().assign_value(0, k, density))
-
-    def setMediumAdhesionMoleculeDensityByIndex(self, _idx, density):
-        self._vec().set(0, int(_idx), density)
-
-    def setMediumAdhesionMoleculeDensityVector(self, _denVec):
-        vec = list(_denVec)
-        if len(vec) == self._vec().length(0):
-            self._t.repack(self._vec().assign(0, vec))
-
-    def assignNewMediumAdhesionMoleculeDensityVector(self, _denVec):
-        self._t.repack(self._vec().assign(0, list(_denVec)))
-
-    def getMediumAdhesionMoleculeDensity(self, moleculeName):
-        k = self._index(moleculeName)
-        return ERROR_DENSITY if k is None else self._vec().value(0, k)
-
-    def getMediumAdhesionMoleculeDensityByIndex(self, _idx):
-        return self._vec().value(0, int(_idx), ERROR_DENSITY)
-
-    def getMediumAdhesionMoleculeDensityVector(self):
-        return self._vec().get(0)
-
-    def overrideInitialization(self):
-        """Skip the deferred initialisation from the type densities (keeps what Python set)."""
-        self._t.initialized = True
-
-    # ---- the data accessor (``accessor.get(cell.extraAttribPtr).adhesionMoleculeDensityVec``)
-    def getAdhesionFlexDataAccessorPtr(self):
-        return DataAccessor(self._t, AdhesionFlexData)
-
-
-class AdhesionFlexData:
-    """CompuCell3D's AdhesionFlexData of one cell: a live view of its density vector."""
-
-    def __init__(self, term, c):
-        self._t, self._c = term, c
-
-    @property
-    def adhesionMoleculeDensityVec(self):
-        return self._t.vec.get(self._c)
-
-    @adhesionMoleculeDensityVec.setter
-    def adhesionMoleculeDensityVec(self, vec):
-        self._t.repack(self._t.vec.assign(self._c, list(vec)))
-
-    def assignValue(self, _pos, _value):
-        self._t.repack(self._t.vec.assign_value(self._c, int(_pos), _value))
-
-    def getValue(self, _pos):
-        return self._t.vec.value(self._c, int(_pos))
-
-    def assignAdhesionMoleculeDensityVector(self, _adhesionVector):
-        self.adhesionMoleculeDensityVec = _adhesionVector
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

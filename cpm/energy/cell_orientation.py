@@ -5,7 +5,8 @@ function returns 0; the pixel-based (−λ p·(target − source)) and centre-of
 functions it also defines are never called (its recorded traces show
 CellOrientationEnergy = 0 on every row).  The term exists so the column and the Python
 API (per-cell λ) are there; its kernel gate is permanently closed, so the kernel never
-calls it: a scene pays one load and a branch per attempt for declaring it.
+calls it: a scene pays one load and a branch per attempt for declaring it.  The per-cell λ
+storage is CompuCell3D's Python plugin object, in ``steppables/facades/cell_orientation.py``.
 """
 from __future__ import annotations
 
@@ -24,41 +25,11 @@ def delta(idx, x, y, z, new, old, S, P):
     return 0.0
 
 
-class CellOrientationPlugin:
-    """CompuCell3D's ``cellOrientationPlugin``: per-cell λ storage (no effect on the energy)."""
-
-    def __init__(self, params):
-        self.params = params
-        self._lambda: dict[int, float] = {}
-        self._resolve = None
-
-    def set_cell_resolver(self, fn):
-        self._resolve = fn
-
-    @staticmethod
-    def _id(cell) -> int:
-        cid = getattr(cell, "id", None)
-        if cid is None:
-            raise TypeError(f"expected a cell, got {cell!r}")
-        return int(cid)
-
-    def setLambdaCellOrientation(self, cell, lam):
-        self._lambda[self._id(cell)] = float(lam)
-
-    def getLambdaCellOrientation(self, cell) -> float:
-        return self._lambda.get(self._id(cell), 0.0)
-
-    set_lambda_cell_orientation = setLambdaCellOrientation
-    get_lambda_cell_orientation = getLambdaCellOrientation
-
-
 class CellOrientationTerm(Term):
     name = "CellOrientation"
-    hooks = frozenset({"python_plugin"})
 
     def __init__(self, params):
         self.params = params
-        self.plugin = CellOrientationPlugin(params)
 
     def kernel(self, sim) -> TermKernel:
         self.P = (np.zeros(1, dtype=np.int64),)          # gate: always closed
@@ -66,9 +37,6 @@ class CellOrientationTerm(Term):
 
     def total(self, sim) -> float:
         return 0.0
-
-    def python_plugin(self, sim):
-        return self.plugin
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

@@ -8,38 +8,14 @@ slots sees CompuCell3D's values where they exist and 0 where CompuCell3D would r
 of a shorter vector, which is undefined behaviour there).  The array is as wide as the longest
 vector ever assigned (at least ``min_width``); it grows with the cell table (``resize``) and when
 a longer vector is assigned (``assign`` returns True then: the owner re-packs its kernel
-parameters).  Cells given to the methods are ids; ``cell_id`` also accepts anything with
-``.id`` (a steppable's CellG, an :class:`ExtraAttribPtr`).
+parameters).  Cells given to the methods are ids.  CompuCell3D's plugin objects over these
+vectors are in ``steppables/facades/`` (the engine does not import them).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from cpm.energy.term import Term
-
-
-class ExtraAttribPtr:
-    """What ``cell.extraAttribPtr`` gives in the steppables layer: a handle naming one cell, for
-    CompuCell3D's ``accessor.get(cell.extraAttribPtr)`` idiom (the plugin data accessors)."""
-    __slots__ = ("id",)
-
-    def __init__(self, cell_id: int):
-        self.id = int(cell_id)
-
-    def __repr__(self):
-        return f"<extraAttribPtr of cell {self.id}>"
-
-
-def cell_id(cell, what: str = "cell") -> int:
-    """Id of a cell given as an id, or an object with ``.id``; None (Medium) raises TypeError."""
-    if cell is None:
-        raise TypeError(f"{what}: got None (Medium), which has no per-cell data here")
-    if isinstance(cell, (int, np.integer)) and not isinstance(cell, bool):
-        return int(cell)
-    cid = getattr(cell, "id", None)
-    if cid is None:
-        raise TypeError(f"{what}: expected a cell (or its extraAttribPtr), got {type(cell).__name__} {cell!r}")
-    return int(cid)
 
 
 class CellVectors:
@@ -126,18 +102,6 @@ class CellVectors:
         return int(self.lengths[c])
 
 
-class DataAccessor:
-    """CompuCell3D's ``get...DataAccessorPtr()`` object: ``get(cell.extraAttribPtr)`` gives the
-    plugin's per-cell data view (``data_cls(term, cell id)``)."""
-
-    def __init__(self, term, data_cls):
-        self._t = term
-        self._cls = data_cls
-
-    def get(self, extra_attrib_ptr):
-        return self._cls(self._t, cell_id(extra_attrib_ptr, "accessor.get"))
-
-
 class VectorContactTerm(Term):
     """Python side shared by the three terms: the plugin's neighbourhood (offsets, distances,
     flat table), the per-cell vectors, re-packing the kernel parameters when an array is
@@ -150,7 +114,7 @@ class VectorContactTerm(Term):
     cluster do not interact; ``WeightEnergyByDistance`` divides each pair by its distance.
     """
     name = ""
-    hooks = frozenset({"resize", "python_plugin"})
+    hooks = frozenset({"resize"})
 
     def __init__(self, params, sim, min_width: int, default_length: int, column: str):
         from cpm.neighbors import flat_table, offsets as neighbor_offsets
@@ -193,9 +157,6 @@ class VectorContactTerm(Term):
         if self._tk is not None:
             self._tk.params = self.P
             self.sim.refresh_params()
-
-    def python_plugin(self, sim):
-        return self.plugin
 
     # ---------------------------------------------------------------- energy from scratch
     def pair_energy(self, a: int, b: int, values) -> float:

@@ -196,9 +196,10 @@ def formula_id(name: str) -> int:
 
 class ChemotaxisTerm(Term):
     """Per-type tables from the XML, per-cell tables for ``addChemotaxisData`` (one slot per
-    distinct field name of the plugin), and CompuCell3D's plugin API (``python_plugin``)."""
+    distinct field name of the plugin; CompuCell3D's plugin API over them:
+    steppables/facades/chemotaxis.py)."""
     name = NAME
-    hooks = frozenset({"resize", "python_plugin"})
+    hooks = frozenset({"resize"})
 
     def __init__(self, params, sim):
         self.params = params
@@ -230,7 +231,6 @@ class ChemotaxisTerm(Term):
         self.cin = np.zeros((cap, n_s, 4), dtype=np.int64)
         self.cm = np.zeros((cap, n_s, n_t), dtype=np.uint8)
         self.P = None
-        self._plugin = None
 
     def _pack(self):
         return (self.sim.fields.storage, self.ent, self.geo, self.tf, self.ti, self.tm, self.cfl, self.cin,
@@ -252,12 +252,6 @@ class ChemotaxisTerm(Term):
                 setattr(self, name, new)
             self.P = self._pack()
         return self.P
-
-    def python_plugin(self, sim):
-        if self._plugin is None:
-            from cpm.energy.chemotaxis_api import ChemotaxisPlugin
-            self._plugin = ChemotaxisPlugin(self)
-        return self._plugin
 
     # ---------------------------------------------------------------- reference (tests)
     def reference_delta(self, tgt: int, src: int, new: int, old: int) -> float:

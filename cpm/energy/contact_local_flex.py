@@ -26,9 +26,8 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import TYPE
-from cpm.energy.cell_vectors import DataAccessor, ExtraAttribPtr, VectorContactTerm, cell_id
+from cpm.energy.cell_vectors import VectorContactTerm
 from cpm.kernels.generic import Slot, F8, I8
-from cpm.energy.contact import set_type_energy
 from cpm.kernels.jit import hot, term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -188,8 +187,6 @@ class ContactLocalFlexTerm(VectorContactTerm):
         self.ta = np.zeros((cap, WIDTH), dtype=np.int64)
         self.tcnt = np.zeros(cap, dtype=np.int64)
         self.flags = np.zeros(1, dtype=np.int64)
-        self._resolve = None
-        self.plugin = ContactLocalFlexPlugin(self)
 
     # ---------------------------------------------------------------- kernel parameters
     def _pack(self):
@@ -234,7 +231,7 @@ class ContactLocalFlexTerm(VectorContactTerm):
         ci = self.sim.cells.ci
         return float(self.Jt[int(ci[a, TYPE]), int(ci[b, TYPE])])
 
-    # ---------------------------------------------------------------- entries (the plugin API)
+    # ---------------------------------------------------------------- entries (for the plugin facade)
     def entries(self, c: int) -> list[tuple[int, float]]:
         """(neighbour id, J) of cell c's entries, by neighbour id."""
         return sorted((int(self.nb[c, i]), float(self.Jl[c, i])) for i in range(int(self.cnt[c])))
@@ -244,83 +241,6 @@ class ContactLocalFlexTerm(VectorContactTerm):
             if int(self.nb[c, i]) == n:
                 return i
         return -1
-
-
-class ContactLocalFlexPlugin:
-    """``self.contactLocalFlexPlugin``: CompuCell3D's ContactLocalFlexPlugin methods.  Cells are
-    CellG views or ids; ``None`` is Medium."""
-
-    def __init__(self, term: ContactLocalFlexTerm):
-        self._t = term
-
-    def __repr__(self):
-        return "<ContactLocalFlexPlugin>"
-
-    def set_cell_resolver(self, fn):
-        """The steppables' id -> CellG view (``neighborAddress`` hands back their cells)."""
-        self._t._resolve = fn
-
-    def _id(self, cell) -> int:
-        return 0 if cell is None else cell_id(cell)
-
-    def contactEnergy(self, cell1, cell2):
-        """The J the energy uses for this pair: the non-Medium cell's entry, else the type table."""
-        return self._t.pair_energy(self._id(cell1), self._id(cell2))
-
-    def defaultContactEnergy(self, cell1, cell2):
-        ci = self._t.sim.cells.ci
-        return float(self._t.Jt[int(ci[self._id(cell1), TYPE]), int(ci[self._id(cell2), TYPE])])
-
-    def setContactEnergy(self, typeName1, typeName2, energy):
-        """Sets the type table of two types (by name), symmetrically; existing entries keep their values."""
-        set_type_energy(self._t.sim, self._t.Jt, typeName1, typeName2, energy)
-
-    def getContactDataContainerAccessorPtr(self):
-        return DataAccessor(self._t, ContactLocalFlexDataContainer)
-
-
-class ContactLocalFlexDataContainer:
-    """CompuCell3D's ContactLocalFlexDataContainer of one cell: ``contactDataContainer``, its
-    entries (a list by neighbour id, each a live :class:`ContactLocalFlexData`)."""
-
-    def __init__(self, term, c):
-        self._t, self._c = term, c
-
-    @property
-    def contactDataContainer(self):
-        return [ContactLocalFlexData(self._t, self._c, n) for n, _ in self._t.entries(self._c)]
-
-
-class ContactLocalFlexData:
-    """One entry: ``neighborAddress`` (CellG view, None for Medium) and ``J`` (assignable)."""
-
-    def __init__(self, term, c, n):
-        self._t, self._c, self._n = term, c, n
-
-    def __repr__(self):
-        return f"<ContactLocalFlexData cell {self._c} neighbour {self._n} J={self.J}>"
-
-    @property
-    def neighborAddress(self):
-        if self._n == 0:
-            return None
-        r = self._t._resolve
-        return r(self._n) if r is not None else ExtraAttribPtr(self._n)
-
-    def _slot(self) -> int:
-        i = self._t.entry_index(self._c, self._n)
-        if i < 0:
-            raise KeyError(f"cell {self._c} no longer holds an entry for neighbour {self._n} "
-                           "(they stopped touching since this entry was read)")
-        return i
-
-    @property
-    def J(self):
-        return float(self._t.Jl[self._c, self._slot()])
-
-    @J.setter
-    def J(self, value):
-        self._t.Jl[self._c, self._slot()] = float(value)
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

@@ -18,8 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import TYPE
-from cpm.energy.contact import set_type_energy
-from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm, cell_id
+from cpm.energy.cell_vectors import VectorContactTerm
 from cpm.kernels.generic import Slot, F4, F8, I8
 # the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
 # (compose._fingerprint) hashes this module's source, not that one's, so after editing
@@ -90,7 +89,6 @@ class ContactLocalProductTerm(VectorContactTerm):
             self.code = np.array(self._prog, dtype=np.int64).reshape(-1, 2)
             self.consts = np.array(self._consts + [0.0], dtype=np.float64)
             self.stack = np.zeros(depth + 1, dtype=np.float64)
-        self.plugin = ContactLocalProductPlugin(self)
 
     def _pack(self):
         return (self.vec.values, self.K, self.off, self.dist, self.flat, self.margin, self.cfg, self.offset,
@@ -116,65 +114,6 @@ class ContactLocalProductTerm(VectorContactTerm):
             from cpm.model.expr import evaluate_law
             g = float(evaluate_law(self._prog, self._consts, float(ca), float(cb), 0.0))
         return off - g * float(self.K[ta, int(ci[b, TYPE])])
-
-
-class ContactLocalProductPlugin:
-    """``self.contactLocalProductPlugin``: CompuCell3D's ContactLocalProductPlugin methods.
-    Cells are CellG views or ids (Medium has no levels: None raises TypeError, where
-    CompuCell3D would crash).  Levels are stored as float32."""
-
-    def __init__(self, term: ContactLocalProductTerm):
-        self._t = term
-
-    def __repr__(self):
-        return "<ContactLocalProductPlugin>"
-
-    def setJVecValue(self, cell, _index, _value):
-        c, i = cell_id(cell, "setJVecValue"), int(_index)
-        if not self._t.vec.set(c, i, _value):
-            raise IndexError(f"setJVecValue: cell {c}'s cadherin vector has {self._t.vec.length(c)} entries, "
-                             f"index {i} is outside it (setCadherinConcentrationVec assigns a longer one)")
-
-    def getJVecValue(self, cell, _index):
-        c, i = cell_id(cell, "getJVecValue"), int(_index)
-        if not 0 <= i < self._t.vec.length(c):
-            raise IndexError(f"getJVecValue: cell {c}'s cadherin vector has {self._t.vec.length(c)} entries, "
-                             f"index {i} is outside it")
-        return self._t.vec.value(c, i)
-
-    def setCadherinConcentration(self, cell, _index, _value):
-        self.setJVecValue(cell, _index, _value)
-
-    def getCadherinConcentration(self, cell, _index):
-        return self.getJVecValue(cell, _index)
-
-    def setCadherinConcentrationVec(self, cell, _vec):
-        self._t.repack(self._t.vec.assign(cell_id(cell, "setCadherinConcentrationVec"), list(_vec)))
-
-    def getCadherinConcentrationVec(self, cell):
-        return self._t.vec.get(cell_id(cell, "getCadherinConcentrationVec"))
-
-    def setContactEnergy(self, typeName1, typeName2, energy):
-        """Sets the specificity K of two types (by name), symmetrically."""
-        set_type_energy(self._t.sim, self._t.K, typeName1, typeName2, energy)
-
-    def getContactProductDataAccessorPtr(self):
-        return DataAccessor(self._t, ContactLocalProductData)
-
-
-class ContactLocalProductData:
-    """CompuCell3D's ContactLocalProductData of one cell: ``jVec`` (a copy; assign to replace)."""
-
-    def __init__(self, term, c):
-        self._t, self._c = term, c
-
-    @property
-    def jVec(self):
-        return self._t.vec.get(self._c)
-
-    @jVec.setter
-    def jVec(self, vec):
-        self._t.repack(self._t.vec.assign(self._c, list(vec)))
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

@@ -18,8 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm.cells import TYPE
-from cpm.energy.contact import set_type_energy
-from cpm.energy.cell_vectors import DataAccessor, VectorContactTerm
+from cpm.energy.cell_vectors import VectorContactTerm
 from cpm.kernels.generic import Slot, F4, F8, I8
 from cpm.kernels.jit import hot, term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
@@ -71,7 +70,6 @@ class ContactMultiCadTerm(VectorContactTerm):
             self.Sp[i, j] = v
         self.cfg = np.array([self.ncad], dtype=np.int64)
         self.offset = np.array([float(np.float32(params.energy_offset))], dtype=np.float64)
-        self.plugin = ContactMultiCadPlugin(self)
 
     def _pack(self):
         return (self.vec.values, self.E, self.Sp, self.off, self.dist, self.flat, self.margin, self.cfg,
@@ -87,49 +85,6 @@ class ContactMultiCadTerm(VectorContactTerm):
                 for j in range(self.ncad):
                     e -= float(np.float32(np.float32(values[a, i]) * np.float32(values[b, j]))) * float(self.Sp[i, j])
         return e
-
-
-class ContactMultiCadPlugin:
-    """``self.contactMultiCadPlugin``: CompuCell3D's ContactMultiCadPlugin methods; per-cell
-    levels through ``getContactMultiCadDataAccessorPtr().get(cell.extraAttribPtr)``."""
-
-    def __init__(self, term: ContactMultiCadTerm):
-        self._t = term
-
-    def __repr__(self):
-        return f"<ContactMultiCadPlugin cadherins={self._t.cadherins}>"
-
-    def getContactMultiCadDataAccessorPtr(self):
-        return DataAccessor(self._t, ContactMultiCadData)
-
-    def setContactEnergy(self, typeName1, typeName2, energy):
-        """Sets the type contact energy E of two types (by name), symmetrically."""
-        set_type_energy(self._t.sim, self._t.E, typeName1, typeName2, energy)
-
-    def getCadherinNames(self):
-        """cpm extension: the cadherin names in index order (sorted, as CompuCell3D orders them)."""
-        return list(self._t.cadherins)
-
-
-class ContactMultiCadData:
-    """CompuCell3D's ContactMultiCadData of one cell: ``assignValue``, ``getValue``, ``jVec``."""
-
-    def __init__(self, term, c):
-        self._t, self._c = term, c
-
-    def assignValue(self, _pos, _value):
-        self._t.repack(self._t.vec.assign_value(self._c, int(_pos), _value))
-
-    def getValue(self, _pos):
-        return self._t.vec.value(self._c, int(_pos))
-
-    @property
-    def jVec(self):
-        return self._t.vec.get(self._c)
-
-    @jVec.setter
-    def jVec(self, vec):
-        self._t.repack(self._t.vec.assign(self._c, list(vec)))
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

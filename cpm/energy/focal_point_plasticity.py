@@ -36,8 +36,8 @@ Storage (all in ``P``; the kernel never allocates): a link table with a free-slo
 and per cell and kind a singly linked list threaded through the table (insertion order).
 Capacity is kept at ``live links + ½ × cell capacity × max links a type can gain``, which
 bounds what any kernel call can create; Python-side creation grows the arrays between
-kernel calls.  The Python API (CompuCell3D's method names) is :class:`cpm.energy.fpp_api.
-FocalPointPlasticityPlugin`, reachable as ``term.plugin`` or :func:`get_plugin(sim)`.
+kernel calls.  CompuCell3D's Python API over these tables (links, inventories) is
+steppables/facades/focal_point_plasticity.py (the engine does not import it).
 """
 from __future__ import annotations
 
@@ -702,9 +702,8 @@ def _law_program(params):
 
 
 class FocalPointPlasticityTerm(Term):
-    """The engine term; ``self.plugin`` is the Python API object (CompuCell3D's method names)."""
     name = NAME
-    hooks = frozenset({"before_sweep", "resize", "python_plugin"})
+    hooks = frozenset({"before_sweep", "resize"})
 
     def __init__(self, params, sim, column: str = NAME):
         self.params = params
@@ -750,8 +749,6 @@ class FocalPointPlasticityTerm(Term):
         self._tk = None
         self._grow_links(self._needed(sim))
         self._pack()
-        from cpm.energy.fpp_api import FocalPointPlasticityPlugin
-        self.plugin = FocalPointPlasticityPlugin(self)
 
     # ---------------------------------------------------------------- storage
     def _pack(self):
@@ -822,10 +819,6 @@ class FocalPointPlasticityTerm(Term):
                           f"this is a bug, please report it", RuntimeWarning)
         self.ensure_capacity()
 
-    def python_plugin(self, sim):
-        """The object steppables see as ``self.focalPointPlasticityPlugin``."""
-        return self.plugin
-
     def kernel(self, sim) -> TermKernel:
         self._tk = TermKernel(self.column, __name__, "delta", self.P, after="after", on_mcs="set_mcs",
                               trackers=frozenset({"com"}), total=self.total, owner=self)
@@ -869,14 +862,6 @@ class FocalPointPlasticityTerm(Term):
                 lam, l0 = self.tabf[kind, tb, ta, T_LAM], self.tabf[kind, tb, ta, T_L0]
             e += self.law_value(float(lam), self.link_length(sim, int(l)), float(l0))
         return e
-
-
-def get_plugin(sim):
-    """The FocalPointPlasticity plugin object of ``sim`` (None when the model has no FPP)."""
-    for t in getattr(sim, "terms", ()):
-        if isinstance(t, FocalPointPlasticityTerm):
-            return t.plugin
-    return None
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

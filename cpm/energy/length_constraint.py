@@ -409,7 +409,8 @@ def _cell_id(cell) -> int:
 
 
 class LengthConstraintTerm(Term):
-    """The energy term and CompuCell3D's Python-facing LengthConstraint plugin object."""
+    """The energy term (CompuCell3D's plugin methods over the per-cell ``cf`` columns:
+    steppables/facades/length_constraint.py)."""
     name = NAME
     hooks = frozenset({"resize"})
 
@@ -459,25 +460,7 @@ class LengthConstraintTerm(Term):
             self.P = (self.T, self.g, self.It)
         return self.P
 
-    # ---- CompuCell3D's plugin API (cells as ids or objects with .id)
-    def setLengthConstraintData(self, cell, lambdaLength, targetLength, minorTargetLength=0.0):
-        c = _cell_id(cell)
-        cf = self.sim.cells.cf
-        cf[c, LEN_LAMBDA] = float(lambdaLength)
-        cf[c, LEN_TARGET] = float(targetLength)
-        cf[c, LEN_MINOR] = float(minorTargetLength)
-
-    def getLambdaLength(self, cell) -> float:
-        return float(self.sim.cells.cf[_cell_id(cell), LEN_LAMBDA])
-
-    def getTargetLength(self, cell) -> float:
-        return float(self.sim.cells.cf[_cell_id(cell), LEN_TARGET])
-
-    def getMinorTargetLength(self, cell) -> float:
-        return float(self.sim.cells.cf[_cell_id(cell), LEN_MINOR])
-
-    set_length_constraint_data = setLengthConstraintData
-
+    # ---- per-cell parameters (cells as ids or objects with .id)
     def _params(self, cell):
         """The (λ, target, minor) the kernel uses for a cell (per cell, else its type's row)."""
         lam, tgt, minor = _cell_params(_cell_id(cell), self.sim.cells.ci, self.sim.cells.cf, self.T)

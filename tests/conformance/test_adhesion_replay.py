@@ -37,6 +37,7 @@ import pytest
 from cpm import api
 from cpm.cells import TYPE
 from cpm.io.trace import read_trace, replay
+from steppables.facades import plugin_of
 from tests.conftest import CONFORMANCE, scene
 
 pytestmark = pytest.mark.skipif(not CONFORMANCE.exists(), reason="conformance data not available")
@@ -52,16 +53,12 @@ REPLAYS = {   # scene: (rows, its molecule-level column)
 }
 
 
-def _plugin(sim, name):
-    return next(t.plugin for t in sim.terms if t.name == name)
-
-
 def apply_steppable(name, sim):
     """What each scene's Python does in start() (cells as ids)."""
     ci = sim.cells.ci
     cells = [int(c) for c in sim.cells.alive_ids()]
     if name == "AdhesionFlexPython_test_run":
-        af = _plugin(sim, "AdhesionFlex")
+        af = plugin_of(sim, "AdhesionFlex")
         for c in cells:
             if ci[c, TYPE] == 1:
                 af.assignNewAdhesionMoleculeDensityVector(c, [3.4, 2.1, 12.1])
@@ -72,11 +69,11 @@ def apply_steppable(name, sim):
         af.setMediumAdhesionMoleculeDensity("NCam", 2.8)
         af.setMediumAdhesionMoleculeDensityByIndex(2, 16.8)
     elif name.startswith("ContactLocalProduct"):
-        clp = _plugin(sim, "ContactLocalProduct")
+        clp = plugin_of(sim, "ContactLocalProduct")
         for c in cells:
             clp.setJVecValue(c, 0, LEVELS[int(ci[c, TYPE])])
     elif name == "ContactMultiCad_test_run":
-        acc = _plugin(sim, "ContactMultiCad").getContactMultiCadDataAccessorPtr()
+        acc = plugin_of(sim, "ContactMultiCad").getContactMultiCadDataAccessorPtr()
         for c in cells:
             v = LEVELS[int(ci[c, TYPE])]
             d = acc.get(c)
@@ -112,7 +109,7 @@ def test_adhesion_flex_densities_replaced_at_first_evaluation():
     name = "AdhesionFlexPython_test_run"
     sim = _sim(name)
     apply_steppable(name, sim)
-    af = _plugin(sim, "AdhesionFlex")
+    af = plugin_of(sim, "AdhesionFlex")
     ci = sim.cells.ci
     c1 = next(int(c) for c in sim.cells.alive_ids() if ci[c, TYPE] == 1)
     c2 = next(int(c) for c in sim.cells.alive_ids() if ci[c, TYPE] == 2)
@@ -133,7 +130,7 @@ def test_adhesion_flex_python_densities_kept_with_override_disagree():
     name = "AdhesionFlexPython_test_run"
     sim = _sim(name)
     apply_steppable(name, sim)
-    _plugin(sim, "AdhesionFlex").overrideInitialization()
+    plugin_of(sim, "AdhesionFlex").overrideInitialization()
     res = _replay(sim, name)
     assert not res.ok and "AdhesionFlex: recorded" in res.mismatch
 

@@ -23,11 +23,10 @@ import pytest
 
 from cc3dml.parse import load_model
 from cpm.energy import term_names
-from cpm.energy.focal_point_plasticity import get_plugin
 from cpm.io.trace import read_trace, replay
 from cpm.simulation import Simulation
 from tests.conftest import CONFORMANCE, scene
-from tests.energy.test_fpp_support import check_bookkeeping
+from tests.energy.test_fpp_support import check_bookkeeping, get_plugin
 
 FPP_TOL = 1e-6
 

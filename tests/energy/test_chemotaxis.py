@@ -16,6 +16,7 @@ import pytest
 from cc3dml.parse import parse_xml_string
 from cpm.cells import CLUSTER
 from cpm.simulation import Simulation
+from steppables.facades import of
 
 f32 = np.float32
 
@@ -143,7 +144,7 @@ def test_per_cell_data_wins_even_with_zero_lambda():
     a = box(sim, "A", 2, 4, 3, 7)
     b = box(sim, "B", 5, 7, 3, 7)
     gradient(sim)
-    plugin = sim.terms[0].python_plugin(sim)
+    plugin = of(sim.terms[0])
     assert chem(sim, (5, 5), (4, 5)) == -30.0         # A's type entry (new cell first)
     cd = plugin.addChemotaxisData(a, "F")
     assert plugin.addChemotaxisData(a, "F") is cd and plugin.getChemotaxisData(a, "F") is cd
@@ -174,7 +175,7 @@ def test_chemotact_towards_and_compartments():
     # B into A's site: A's entry (old-based) checks the *new* cell's type (B): not A-towards-B? B is listed
     assert chem(sim, (4, 5), (5, 5)) == 30.0
     # per-cell: towards Medium only, and no chemotaxis between compartments
-    cd = sim.terms[0].python_plugin(sim).addChemotaxisData(a, "F")
+    cd = of(sim.terms[0]).addChemotaxisData(a, "F")
     cd.setLambda(1.0)
     cd.assignChemotactTowardsVectorTypes([0])
     assert cd.getChemotactTowardsVectorTypes() == [0]
@@ -196,7 +197,7 @@ def test_per_cell_towards_falls_back_to_the_type_entry():
     a = box(sim, "A", 2, 4, 3, 7)
     box(sim, "B", 5, 7, 3, 7)
     gradient(sim)
-    cd = sim.terms[0].python_plugin(sim).addChemotaxisData(a, "F")
+    cd = of(sim.terms[0]).addChemotaxisData(a, "F")
     cd.setLambda(1.0)
     cd.initializeChemotactTowardsVectorTypes("Medium")
     assert cd.okToChemotact(None, a) and not cd.okToChemotact(sim.cells.alive_ids()[1], a)
@@ -246,7 +247,7 @@ def test_kernel_matches_the_python_reference_on_random_configurations():
             box(sim, "AB"[k % 2], x0, x0 + 2, y0, y0 + 2, cluster=1 + k // 3)
         sim.fields.view("F")[:] = rs.uniform(0, 5, sim.fields.view("F").shape)
         sim.fields.view("G")[:] = rs.uniform(0, 5, sim.fields.view("G").shape)
-        plugin = sim.terms[0].python_plugin(sim)
+        plugin = of(sim.terms[0])
         for c in sim.cells.alive_ids()[::3]:
             cd = plugin.addChemotaxisData(int(c), "G")
             cd.setLambda(rs.uniform(-2, 2))
@@ -275,7 +276,7 @@ def test_per_cell_tables_grow_with_the_cell_table():
     sim = model('<ChemicalField Name="F"><ChemotaxisByType Type="A" Lambda="3"/></ChemicalField>')
     a = box(sim, "A", 2, 4, 3, 7)
     gradient(sim)
-    cd = sim.terms[0].python_plugin(sim).addChemotaxisData(a, "F")
+    cd = of(sim.terms[0]).addChemotaxisData(a, "F")
     cd.setLambda(4.0)
     cap = sim.cells.capacity
     sigs = len(sim.K.evaluate.signatures)

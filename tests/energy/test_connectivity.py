@@ -17,6 +17,7 @@ from cpm.model.spec import ConnectivityGlobalParams, ConnectivityParams, PluginS
 from cpm.cells import CONN_ON, TYPE, VOLUME
 from cpm.energy.connectivity import ConnectivityTerm
 from cpm.simulation import Simulation
+from steppables.facades import of
 from tests.helpers import contact, fill_random_cells, make_model, volume
 
 
@@ -368,11 +369,12 @@ def test_connectivity_global_parser():
 def test_connectivity_global_legacy_strength():
     sim = _global_sim((14, 13, 1), ("NoFlux",) * 3, False, {}, seed=6)
     term = next(tk.owner for tk in sim.term_kernels if tk.name == "ConnectivityGlobal")
+    api = of(term)                                        # steppables/facades/connectivity_global.py
     ids = [int(c) for c in sim.cells.alive_ids()]
     strength = {ids[0]: 2.5, ids[1]: 7.0}
     for c, v in strength.items():
-        term.setConnectivityStrength(c, v)
-    assert term.getConnectivityStrength(ids[1]) == 7.0 and term.getConnectivityStrength(ids[2]) == 0.0
+        api.setConnectivityStrength(c, v)
+    assert api.getConnectivityStrength(ids[1]) == 7.0 and api.getConnectivityStrength(ids[2]) == 0.0
     sim.cells.ci[ids[1], CONN_ON] = 1                     # connectivityOn wins: counts 1
     rs = np.random.RandomState(1)
     seen = set()
@@ -386,4 +388,4 @@ def test_connectivity_global_legacy_strength():
     # the strength array follows the cell table when it grows
     for _ in range(80):
         sim.create_cell(1)
-    assert term.strength.shape[0] == sim.cells.capacity and term.getConnectivityStrength(ids[0]) == 2.5
+    assert term.strength.shape[0] == sim.cells.capacity and api.getConnectivityStrength(ids[0]) == 2.5

@@ -19,6 +19,7 @@ from cpm.energy.base import neighbor_pairs
 from cpm.model.spec import ContactParams, PluginSpec
 from cpm.neighbors import offsets as neighbor_offsets
 from cpm.simulation import Simulation
+from steppables.facades import of
 from tests.energy.test_delta_matches_total import GEOMS, _check
 from tests.helpers import _random_table, fill_random_cells, make_model, random_copy, volume
 
@@ -98,7 +99,7 @@ def _cc3d_delta(sim, term, tgt, new):
 def test_entries_follow_cc3d_update_rule_and_delta_uses_them(geom):
     sim = _sim(geom, [clf(neighbor_order=2, weight=True)], "entries", clusters=False)
     term = _term(sim)
-    api = term.plugin
+    api = of(term)
     rs = np.random.RandomState(5)
     ids = [int(c) for c in sim.cells.alive_ids()]
     # every entry gets its own value (asymmetric: J(a→b) ≠ J(b→a)), through CompuCell3D's API
@@ -141,7 +142,8 @@ def test_entries_follow_cc3d_update_rule_and_delta_uses_them(geom):
 
 def test_set_contact_energy_changes_the_table_not_the_entries():
     sim = _sim(GEOMS[0], [clf()], "table", clusters=False)
-    term, api = _term(sim), _term(sim).plugin
+    term = _term(sim)
+    api = of(term)
     c = int(sim.cells.alive_ids()[0])
     n, J = term.entries(c)[0]
     names = {v: k for k, v in sim.type_ids.items()}
@@ -203,11 +205,11 @@ def test_half_full_rows_widen_before_a_sweep_keeping_the_entries(monkeypatch):
     sim, term, (a, b, c, d) = _four_neighbours(4, monkeypatch, A_LAST)
     assert term.flags[0] == 0 and sorted(n for n, _ in term.entries(a)) == [0, b, c, d]
     data = {(x.neighborAddress.id if x.neighborAddress else 0): x
-            for x in term.plugin.getContactDataContainerAccessorPtr().get(a).contactDataContainer}
+            for x in of(term).getContactDataContainerAccessorPtr().get(a).contactDataContainer}
     data[b].J = 99.0
     term.before_sweep(sim)
     assert term.nb.shape[1] == 8
-    assert dict(term.entries(a))[b] == 99.0 and term.plugin.contactEnergy(a, b) == 99.0
+    assert dict(term.entries(a))[b] == 99.0 and of(term).contactEnergy(a, b) == 99.0
     assert sim.TP[0] is term.P and term.P[0] is term.nb          # the kernel sees the new rows
 
 

@@ -16,7 +16,7 @@ import pytest
 from cpm.cells import VOLUME
 from cpm.energy import focal_point_plasticity as F
 from cpm.simulation import Simulation
-from tests.energy.test_fpp_support import EPS32, fpp_model, fpp_plugin, term_of, well_inside_half_box
+from tests.energy.test_fpp_support import EPS32, fpp_model, fpp_plugin, get_plugin, term_of, well_inside_half_box
 from tests.helpers import fill_random_cells, volume
 
 GEOMS = [((24, 22, 1), ("NoFlux", "NoFlux", "NoFlux")),
@@ -37,7 +37,7 @@ def _link_randomly(sim, rs, n_links=14):
     """Regular links between cells of different clusters, internal links inside clusters,
     anchors near cells; only pairs well inside half the periodic box (distInvariantCM is
     an approximate minimum image)."""
-    plugin = term_of(sim).plugin
+    plugin = get_plugin(sim)
     ids = [int(c) for c in sim.cells.alive_ids()]
     ci = sim.cells.ci
     made = 0
@@ -145,7 +145,7 @@ def test_one_pixel_gaining_cell_counts_minus_law_before():
     b = sim.create_cell(2)
     sim.set_pixels([sim.lattice.index(5, 5)], a)
     sim.set_pixels(sim.lattice.box_indices(10, 11, 5, 6, 0, 0), b)
-    plugin = term_of(sim).plugin
+    plugin = get_plugin(sim)
     plugin.createFocalPointPlasticityLink(a, b, 4.0, 2.0, 1e5)
     dE, per = sim.delta_energy(int(sim.lattice.index(6, 5)), a)
     d = np.float32(np.hypot(10.5 - 5, 5.5 - 5))
@@ -162,7 +162,7 @@ def test_type_mode_reads_the_table_local_mode_the_link():
         a, b = sim.create_cell(1), sim.create_cell(1)
         sim.set_pixels(sim.lattice.box_indices(3, 5, 3, 5, 0, 0), a)
         sim.set_pixels(sim.lattice.box_indices(12, 14, 3, 5, 0, 0), b)
-        plugin = term_of(sim).plugin
+        plugin = get_plugin(sim)
         plugin.createFocalPointPlasticityLink(a, b, 3.0, 1.0, 1e5)
         tgt = int(sim.lattice.index(6, 4))
         e1 = sim.delta_energy(tgt, a)[1][0]

@@ -12,9 +12,9 @@ import pytest
 from cpm.model.expr import compile_law, evaluate_law
 from cpm.model.spec import ContactParams, PluginSpec
 from cpm.energy import focal_point_plasticity as F
-from cpm.energy.focal_point_plasticity import get_plugin
 from cpm.simulation import Simulation
-from tests.energy.test_fpp_support import check_bookkeeping, fpp_model, fpp_plugin, term_of
+from steppables.facades import of
+from tests.energy.test_fpp_support import check_bookkeeping, fpp_model, fpp_plugin, get_plugin, term_of
 from tests.helpers import fill_random_cells, volume
 
 NOFLUX = ("NoFlux",) * 3
@@ -307,7 +307,7 @@ def test_python_api_links_anchors_inventories():
     plugin.createFocalPointPlasticityLink(a, b, 1.0, 1.0, 100.0)
     assert plugin.getFPPDataVec(b)[0].neighborAddress == ("cell", a)
     check_bookkeeping(sim, formed_by_kernel_only=False)
-    assert get_plugin(sim) is sim.terms[0].python_plugin(sim)
+    assert get_plugin(sim) is of(sim.terms[0])                 # one facade per term
 
 
 def test_tables_grow_for_python_links_and_new_cells():

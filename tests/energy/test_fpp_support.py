@@ -7,7 +7,7 @@ import numpy as np
 from cpm.model.spec import FocalPointPlasticityParams, FPPPairParams, PluginSpec
 from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME
 from cpm.energy import focal_point_plasticity as F
-from cpm.energy.focal_point_plasticity import get_plugin
+from steppables.facades import plugin_of
 from tests.helpers import make_model
 
 EPS32 = 2.0 ** -24     # float32 unit roundoff
@@ -41,8 +41,13 @@ def fpp_model(dims, boundary, fpp, extra=(), **kw):
     return make_model(dims, boundary, [*extra, fpp], implicit=["VolumeTracker", "CenterOfMass"], **kw)
 
 
+def get_plugin(sim):
+    """The FocalPointPlasticity facade of sim (steppables/facades/focal_point_plasticity.py)."""
+    return plugin_of(sim, "FocalPointPlasticity")
+
+
 def term_of(sim):
-    return get_plugin(sim)._term
+    return next(t for t in sim.terms if t.name == "FocalPointPlasticity")
 
 
 def well_inside_half_box(sim, a, b, margin=2.5):

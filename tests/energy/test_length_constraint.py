@@ -15,6 +15,7 @@ from cpm.cells import SX, SXX, SXY, SXZ, SYZ, VOLUME
 from cpm.energy.length_constraint import (axes_3d, cubic_roots_real, inertia_tensor, semiaxes,
                                           _sums_from_lattice)
 from cpm.simulation import Simulation
+from steppables.facades import of
 from tests.helpers import contact, fill_random_cells, make_model, volume
 
 ULP = 2.0 ** -23
@@ -34,7 +35,7 @@ def _sim(dims, bnd, version, seed=3, n_cells=8, block=3, by_cell=True, sampler="
     if by_cell:
         rs = np.random.RandomState(seed)
         for c in sim.cells.alive_ids()[::2]:       # half the cells per cell, the rest by type
-            lc.setLengthConstraintData(int(c), rs.uniform(0.5, 4), rs.uniform(2, 9), rs.uniform(1, 4))
+            of(lc).setLengthConstraintData(int(c), rs.uniform(0.5, 4), rs.uniform(2, 9), rs.uniform(1, 4))
     return sim, lc
 
 
@@ -166,13 +167,14 @@ def test_plugin_api_and_by_type_fallback():
 
     class Cell:
         id = c
-    assert lc.getLambdaLength(Cell) == 0.0 and lc.getTargetLength(c) == 0.0
-    lc.setLengthConstraintData(Cell, 2.5, 11.0)
-    assert (lc.getLambdaLength(c), lc.getTargetLength(c), lc.getMinorTargetLength(c)) == (2.5, 11.0, 0.0)
-    lc.setLengthConstraintData(c, 3.0, 12.0, 4.0)
-    assert lc.getMinorTargetLength(Cell) == 4.0
+    api = of(lc)                                             # steppables/facades/length_constraint.py
+    assert api.getLambdaLength(Cell) == 0.0 and api.getTargetLength(c) == 0.0
+    api.setLengthConstraintData(Cell, 2.5, 11.0)
+    assert (api.getLambdaLength(c), api.getTargetLength(c), api.getMinorTargetLength(c)) == (2.5, 11.0, 0.0)
+    api.setLengthConstraintData(c, 3.0, 12.0, 4.0)
+    assert api.getMinorTargetLength(Cell) == 4.0
     assert lc._params(c) == (3.0, 12.0, 4.0)
-    lc.setLengthConstraintData(c, 0.0, 12.0, 4.0)            # λ 0: the type's row is used
+    api.setLengthConstraintData(c, 0.0, 12.0, 4.0)            # λ 0: the type's row is used
     t = int(sim.cells.ci[c, 0])
     lam_t = {1: 3.0, 2: 1.7}[t]
     assert lc._params(c)[0] == np.float32(lam_t)             # float32 in the by-type table

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from cpm.simulation import Simulation
+from steppables.facades import of
 from tests.energy.test_molecule_contact_delta import adhesion, local_product, multi_cad
 from tests.helpers import fill_random_cells, make_model
 
@@ -20,7 +21,7 @@ def _sim(plugin, n_cells=6):
 
 def test_adhesion_flex_plugin_methods():
     sim = _sim(adhesion("min(Molecule1,Molecule2)"))
-    af = sim.terms[0].plugin
+    af = of(sim.terms[0])
     c = int(sim.cells.alive_ids()[0])
     assert af.getAdhesionMoleculeNameVec() == ["NCad", "NCam", "Int"]
     # before the first energy evaluation: a cell's vector is [0]; Medium's one zero per molecule
@@ -67,7 +68,7 @@ def test_adhesion_flex_plugin_methods():
 
 def test_adhesion_flex_writes_reach_the_kernel():
     sim = _sim(adhesion("min(Molecule1,Molecule2)"))
-    af = sim.terms[0].plugin
+    af = of(sim.terms[0])
     ci, field = sim.cells.ci, sim.lattice.field
     tgt = next(i for i in range(field.size) if field[i] != 0)    # a pixel of a cell, copied over by Medium
     c = int(field[tgt])
@@ -80,7 +81,7 @@ def test_adhesion_flex_writes_reach_the_kernel():
 
 def test_adhesion_flex_override_keeps_python_densities():
     sim = _sim(adhesion("min(Molecule1,Molecule2)"))
-    af = sim.terms[0].plugin
+    af = of(sim.terms[0])
     c = int(sim.cells.alive_ids()[0])
     af.assignNewAdhesionMoleculeDensityVector(c, [9, 9, 9])
     af.overrideInitialization()
@@ -90,7 +91,7 @@ def test_adhesion_flex_override_keeps_python_densities():
 
 def test_contact_local_product_plugin_methods():
     sim = _sim(local_product())
-    clp = sim.terms[0].plugin
+    clp = of(sim.terms[0])
     c = int(sim.cells.alive_ids()[0])
     assert clp.getCadherinConcentrationVec(c) == [0.0, 0.0]      # CompuCell3D's default jVec
     clp.setJVecValue(c, 0, 2.1)
@@ -110,7 +111,7 @@ def test_contact_local_product_plugin_methods():
 
 def test_contact_multi_cad_plugin_methods():
     sim = _sim(multi_cad())
-    cmc = sim.terms[0].plugin
+    cmc = of(sim.terms[0])
     c = int(sim.cells.alive_ids()[0])
     d = cmc.getContactMultiCadDataAccessorPtr().get(c)
     assert d.jVec == [0.0]                                       # CompuCell3D's default jVec

@@ -10,6 +10,7 @@ import pytest
 
 from cpm.model.spec import AdhesionFlexParams, ContactLocalProductParams, ContactMultiCadParams, PluginSpec
 from cpm.simulation import Simulation
+from steppables.facades import of
 from tests.energy.test_delta_matches_total import GEOMS, _check
 from tests.helpers import fill_random_cells, make_model
 
@@ -59,22 +60,22 @@ CASES = {
 
 def _random_levels(sim, rs):
     """Random per-cell vectors through each plugin's API; some shorter than the plugin reads."""
-    term = sim.terms[0]
+    term, api = sim.terms[0], of(sim.terms[0])
     cells = [int(c) for c in sim.cells.alive_ids()]
     if term.name == "AdhesionFlex":
-        term.plugin.overrideInitialization()          # keep these instead of the type densities
+        api.overrideInitialization()          # keep these instead of the type densities
         for k, c in enumerate(cells):
             n = 1 if k % 4 == 0 else 3
-            term.plugin.assignNewAdhesionMoleculeDensityVector(c, rs.uniform(0, 4, n))
-        term.plugin.assignNewMediumAdhesionMoleculeDensityVector(rs.uniform(0, 2, 3))
+            api.assignNewAdhesionMoleculeDensityVector(c, rs.uniform(0, 4, n))
+        api.assignNewMediumAdhesionMoleculeDensityVector(rs.uniform(0, 2, 3))
     elif term.name == "ContactLocalProduct":
         # multiples of 1/8: the float32 products are exact, so J(a, b) == J(b, a) (CompuCell3D's
         # quadratic c·c·c'·c' in float32 is not symmetric in general, and ΔE then is no exact total
         # difference; its rounding is tested against the Python reference in test_pair_energy_*)
         for c in cells:
-            term.plugin.setCadherinConcentrationVec(c, rs.randint(0, 25, 2) / 8.0)
+            api.setCadherinConcentrationVec(c, rs.randint(0, 25, 2) / 8.0)
     else:
-        acc = term.plugin.getContactMultiCadDataAccessorPtr()
+        acc = api.getContactMultiCadDataAccessorPtr()
         for k, c in enumerate(cells):
             d = acc.get(c)
             for i in range(1 if k % 3 == 0 else 3):
@@ -165,7 +166,7 @@ def test_total_contact_local_product_by_hand():
         p = ContactLocalProductParams(specificity=spec, function=fn, medium_local=medium_local,
                                       energy_offset=0.5, neighbor_order=1)
         sim, a, b = _line(PluginSpec("ContactLocalProduct", p))
-        pl = sim.terms[0].plugin
+        pl = of(sim.terms[0])
         pl.setCadherinConcentrationVec(a, [2.0, 7.0])
         pl.setCadherinConcentrationVec(b, [3.0, 9.0])
         cell_medium = 0.5 - (9.0 if medium_local else -5.0)
@@ -177,7 +178,7 @@ def test_total_contact_multi_cad_by_hand():
                               specificity={(0, 0): -1.0, (0, 1): 0.5, (1, 0): 0.5, (1, 1): 2.0},
                               energy_offset=0.25, neighbor_order=1)
     sim, a, b = _line(PluginSpec("ContactMultiCad", p))
-    acc = sim.terms[0].plugin.getContactMultiCadDataAccessorPtr()
+    acc = of(sim.terms[0]).getContactMultiCadDataAccessorPtr()
     acc.get(a).assignValue(0, 2.0)            # cell a: [2, 0] (B beyond its vector reads 0)
     d = acc.get(b)
     d.assignValue(0, 1.0)

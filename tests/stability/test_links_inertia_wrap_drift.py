@@ -7,10 +7,9 @@ import pytest
 from cpm.model.spec import LengthConstraintParams, PluginSpec, VolumeParams
 from cpm.cells import VOLUME
 from cpm.energy import focal_point_plasticity as F
-from cpm.energy.focal_point_plasticity import get_plugin
 from cpm.simulation import Simulation
 from tests.energy.test_fpp_links import adhesive_contact
-from tests.energy.test_fpp_support import check_bookkeeping, fpp_model, fpp_plugin, term_of
+from tests.energy.test_fpp_support import check_bookkeeping, fpp_model, fpp_plugin, get_plugin, term_of
 from tests.engine.test_bookkeeping import check_tracked_state
 from tests.helpers import contact, fill_random_cells, make_model, volume
 from tests.stability.test_hard_cases import assert_stable

@@ -29,11 +29,8 @@ MODEL_THIRD_PARTY = {"numpy", "yaml"}
 
 # Imports against the direction that are known and scheduled, each with its reason.  The list
 # may only shrink: a new entry needs a reason here, and an entry that no longer occurs fails
-# the test (delete it).  CompuCell3D's plugin facades still sitting in cpm/energy/*_api.py move
-# to steppables/ with the one-descriptor-per-plugin registry (issue 12 item 2).
-KNOWN_DEBT = {
-    "cpm/energy/fpp_api.py -> steppables.sbml": "FPP link.sbml: the link facade lives in the engine for now",
-}
+# the test (delete it).  Empty since CompuCell3D's plugin facades moved to steppables/facades/.
+KNOWN_DEBT: dict[str, str] = {}
 
 
 def layer_of(module: str) -> str | None:

@@ -3,5 +3,5 @@ from cpm.model.plugins import Plugin
 
 PLUGINS = (
     Plugin("AdhesionFlex", "cc3dml.plugins.adhesion_flex", term="cpm.energy.adhesion_flex",
-           facade="steppables.plugins:term_plugin", specs="AdhesionFlexPlugin"),
+           facade="steppables.facades.adhesion_flex:AdhesionFlexPlugin", specs="AdhesionFlexPlugin"),
 )

@@ -3,5 +3,5 @@ from cpm.model.plugins import Plugin
 
 PLUGINS = (
     Plugin("Chemotaxis", "cc3dml.plugins.chemotaxis", term="cpm.energy.chemotaxis",
-           facade="steppables.plugins:term_plugin", specs="ChemotaxisPlugin"),
+           facade="steppables.facades.chemotaxis:ChemotaxisPlugin", specs="ChemotaxisPlugin"),
 )

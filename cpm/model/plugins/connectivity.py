@@ -5,5 +5,5 @@ PLUGINS = (
     Plugin("Connectivity", "cc3dml.plugins.connectivity", term="cpm.energy.connectivity",
            specs="ConnectivityPlugin"),
     Plugin("ConnectivityGlobal", "cc3dml.plugins.connectivity", term="cpm.energy.connectivity_global",
-           specs="ConnectivityGlobalPlugin"),
+           facade="steppables.facades.connectivity_global:ConnectivityGlobalPlugin", specs="ConnectivityGlobalPlugin"),
 )

@@ -3,5 +3,5 @@ from cpm.model.plugins import Plugin
 
 PLUGINS = (
     Plugin("ContactLocalFlex", "cc3dml.plugins.contact_local_flex", term="cpm.energy.contact_local_flex",
-           facade="steppables.plugins:term_plugin", specs="ContactLocalFlexPlugin"),
+           facade="steppables.facades.contact_local_flex:ContactLocalFlexPlugin", specs="ContactLocalFlexPlugin"),
 )

@@ -3,5 +3,5 @@ from cpm.model.plugins import Plugin
 
 PLUGINS = (
     Plugin("ContactLocalProduct", "cc3dml.plugins.contact_local_product", term="cpm.energy.contact_local_product",
-           facade="steppables.plugins:term_plugin"),
+           facade="steppables.facades.contact_local_product:ContactLocalProductPlugin"),
 )

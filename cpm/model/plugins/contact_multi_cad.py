@@ -3,5 +3,5 @@ from cpm.model.plugins import Plugin
 
 PLUGINS = (
     Plugin("ContactMultiCad", "cc3dml.plugins.contact_multi_cad", term="cpm.energy.contact_multi_cad",
-           facade="steppables.plugins:term_plugin"),
+           facade="steppables.facades.contact_multi_cad:ContactMultiCadPlugin"),
 )

@@ -3,6 +3,7 @@ from cpm.model.plugins import Plugin
 
 PLUGINS = (
     Plugin("FocalPointPlasticity", "cc3dml.plugins.focal_point_plasticity",
-           term="cpm.energy.focal_point_plasticity", facade="steppables.plugins:term_plugin",
+           term="cpm.energy.focal_point_plasticity",
+           facade="steppables.facades.focal_point_plasticity:FocalPointPlasticityPlugin",
            specs="FocalPointPlasticityPlugin"),
 )

@@ -5,5 +5,5 @@ PLUGINS = (
     Plugin("PolarizationVector", "cc3dml.plugins.polarization",
            facade="steppables.plugins:PolarizationVectorPlugin"),
     Plugin("CellOrientation", "cc3dml.plugins.polarization", term="cpm.energy.cell_orientation",
-           facade="steppables.plugins:term_plugin"),
+           facade="steppables.facades.cell_orientation:CellOrientationPlugin"),
 )
