@@ -39,7 +39,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "Polarization23": "Polarization23",
     "SecretionLocalFlex": "SecretionLocalFlex",
     "VectorFieldPolarization": "VectorFieldPolarization",
-    "Viscosity": "Viscosity",
 }
 
 NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {

@@ -8,6 +8,10 @@ reproduce the traces only with CompuCell3D's own incremental double tensor (modu
 Two scenes ship as a bare .xml whose PIFName is relative to the scene folder, with the trace in
 that folder: they are loaded with ``base_dir``.
 """
+import json
+import subprocess
+import sys
+
 import pytest
 
 from cc3dml.parse import load_model
@@ -25,6 +29,8 @@ SCENES = {
     "oriented-cellsort_test_run": ("Simulation/oriented-cellsort.xml", None, 1546, {"OrientedContact", "Volume"}),
     "ConvergentExtension_test_run": ("Simulation/ConvergentExtension.xml", "4.2.4", 1002,
                                      {"Contact", "ConvergentExtansion", "LengthConstraint", "Volume"}),
+    # Viscosity is 0 before MCS 100 (every recorded row): this checks that rule and the others' columns
+    "viscosity_test_run": ("viscosityDemo.cc3d", None, 19155, {"ExternalPotential", "Surface", "Viscosity", "Volume"}),
 }
 
 
@@ -33,7 +39,7 @@ def replay_scene(name, version="scene"):
     d = CONFORMANCE / name
     if not (d / rel).exists():
         pytest.skip(f"conformance scene not found at {d / rel}")
-    model = load_model(d / rel, base_dir=str(d))
+    model = load_model(d / rel, **({"base_dir": str(d)} if rel.endswith(".xml") else {}))
     assert model.not_implemented == []
     sim = Simulation(model, sampler="exact", cc3d_version=scene_version if version == "scene" else version)
     sim.initialize()
@@ -58,3 +64,14 @@ def test_convergent_extension_trace_needs_the_old_eccentricity_rule():
     that lost a pixel differs (row 10: 11.41 recorded)."""
     res = replay_scene("ConvergentExtension_test_run", version="4.4.0")
     assert res.mismatch is not None and "row 10 " in res.mismatch and "ConvergentExtansion" in res.mismatch
+
+
+def test_cpm_run_passes_the_viscosity_testrun(tmp_path):
+    path = CONFORMANCE / "viscosity_test_run" / "viscosityDemo.cc3d"
+    if not path.exists():
+        pytest.skip(f"conformance scene not found at {path}")
+    p = subprocess.run([sys.executable, "-m", "cpm.cli", "run", str(path), "--out", str(tmp_path), "--quiet"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "TestRun passed: 19155 recorded attempts agree with CompuCell3D" in p.stdout
+    assert json.loads((tmp_path / "summary.json").read_text())["test_run"]["ok"]

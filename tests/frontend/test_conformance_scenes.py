@@ -37,7 +37,7 @@ EXPECTED_NOT_IMPLEMENTED = {
     "elongationFlexTest_test_run": set(),
     "elongationTest3D_test_run": set(),
     "oriented-cellsort_test_run": set(),
-    "viscosity_test_run": {"Viscosity"},
+    "viscosity_test_run": set(),
 }
 
 pytestmark = pytest.mark.skipif(not CONFORMANCE.exists(), reason="conformance data not available")
