@@ -20,6 +20,7 @@ CompuCell3D installation.  :func:`aliases` installs:
 ``cc3d.core.enums``               field-type constants
 ``cc3d.cpp``                      package
 ``cc3d.cpp.CompuCell``            :mod:`steppables.compucell`
+``cc3d.cpp.PlayerPython``         :mod:`steppables.player_python` (Player settings: no-ops, said once)
 ================================  ==============================================
 
 Any other ``cc3d.*`` import raises ModuleNotFoundError saying it is not supported yet.
@@ -56,7 +57,8 @@ def _package(name, doc):
 
 def build_modules() -> dict:
     from cc3dml import xmlutils as _xu
-    from . import base, caller, compucell, compucellsetup, corespecs, iterators, project, pysteppables, xmlsteer
+    from . import base, caller, compucell, compucellsetup, corespecs, iterators, player_python, project, pysteppables
+    from . import xmlsteer
 
     cc3d = _package("cc3d", "cpm's CompuCell3D compatibility layer (installed only while a project runs)")
     cc3d.__version__ = CC3D_VERSION
@@ -98,6 +100,7 @@ def build_modules() -> dict:
         "cc3d.core.CoreSpecsRegistry": specs_registry,
         "cc3d.cpp": cpp,
         "cc3d.cpp.CompuCell": compucell,
+        "cc3d.cpp.PlayerPython": player_python,
     }
     return mods
 

@@ -95,9 +95,11 @@ def script_namespace(script_path):
 def exec_project(cc3d_path):
     """Exec the project's main script (persistent globals already set up by the caller)."""
     from cc3dml.project import load_project
+    from .param_scan import rendered_project
     path = os.path.abspath(os.fspath(cc3d_path))
     if not os.path.exists(path):
         raise FileNotFoundError(f"project file not found: {path}")
+    path = rendered_project(path)            # a ParameterScan template: a rendered copy (first parameter set)
     project = load_project(path)
     pg = setup.persistent_globals
     pg.simulation_file_name = path
