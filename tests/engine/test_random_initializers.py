@@ -4,11 +4,11 @@ same MersenneTwister stream (seed 1 for RandomField, the run's seed for RandomBl
 import numpy as np
 import pytest
 
-from cc3dml import ModelErrors, parse_xml_string
 from cpm import rng
 from cpm.cells import TYPE, VOLUME
 from cpm.model.initializer_specs import type_pool
 from tests.engine.test_grid_initializers import sim_of
+from tests.engine.test_shape_initializers import model_errors
 
 TYPES_XML = '<Plugin Name="CellType"><CellType TypeName="Medium" TypeId="0"/><CellType TypeName="A" TypeId="1"/>' \
             '<CellType TypeName="B" TypeId="2"/><CellType TypeName="W" TypeId="3"/></Plugin>'
@@ -157,15 +157,9 @@ def test_random_blob_growth_and_divisions_keep_the_pixels():
     assert int(sim.cells.ci[ids, VOLUME].sum()) == int((sim.lattice.field != 0).sum())
 
 
-def _errors(body, dims=(40, 40, 1)):
-    xml = (f'<CompuCell3D><Potts><Dimensions x="{dims[0]}" y="{dims[1]}" z="{dims[2]}"/><Steps>1</Steps></Potts>\n'
-           f'{TYPES_XML}\n{body}\n</CompuCell3D>')
-    with pytest.raises(ModelErrors) as ei:
-        parse_xml_string(xml, None, "m.xml")
-    return ei.value.render()
-
-
 def test_bad_random_initializer_input_names_file_and_line():
+    def _errors(body):
+        return model_errors(body, types_xml=TYPES_XML)
     out = _errors('<Steppable Type="RandomFieldInitializer"><types>A</types></Steppable>')
     assert "m.xml:3" in out and "needs <ncells>" in out
     out = _errors(field_xml(offset=(2, 2, 1)))

@@ -128,19 +128,20 @@ def test_engulfment_types_by_the_cells_last_pixel():
     assert {1, 2} == set(sim.cells.ci[ids, TYPE].tolist())
 
 
-def _errors(body, dims=(40, 40, 1)):
+def model_errors(body, dims=(40, 40, 1), types_xml=TYPES_XML):
+    """The rendered ModelErrors of a model whose initializer (``body``) sits on line 3 of m.xml."""
     xml = (f'<CompuCell3D><Potts><Dimensions x="{dims[0]}" y="{dims[1]}" z="{dims[2]}"/><Steps>1</Steps></Potts>\n'
-           f'{TYPES_XML}\n{body}\n</CompuCell3D>')
+           f'{types_xml}\n{body}\n</CompuCell3D>')
     with pytest.raises(ModelErrors) as ei:
         parse_xml_string(xml, None, "m.xml")
     return ei.value.render()
 
 
 def test_bad_shape_input_names_file_and_line():
-    out = _errors(polygon_xml(SQUARE[:2]))
+    out = model_errors(polygon_xml(SQUARE[:2]))
     assert "m.xml:3" in out and "at least 3 edges" in out
-    out = _errors(tube_xml(f=(5, 5, 5), t=(5, 5, 5)), dims=(20, 20, 20))
+    out = model_errors(tube_xml(f=(5, 5, 5), t=(5, 5, 5)), dims=(20, 20, 20))
     assert "m.xml:3" in out and "same point" in out
-    out = _errors('<Steppable Type="BlobInitializer"><Radius>5</Radius>'
+    out = model_errors('<Steppable Type="BlobInitializer"><Radius>5</Radius>'
                   '<Engulfment BottomType="A" TopType="C" EngulfmentCoordinate="y" EngulfmentCutoff="3"/></Steppable>')
     assert "m.xml:3" in out and "unknown TopType cell type 'C'" in out
