@@ -18,6 +18,7 @@ CompuCell3D installation.  :func:`aliases` installs:
 ``cc3d.core.PyCoreSpecs``         :mod:`steppables.corespecs` (core specs built in Python)
 ``cc3d.core.CoreSpecsRegistry``   its registry and ``self.specs`` accessor
 ``cc3d.core.enums``               field-type constants
+``cc3d.core.SteeringParam``       :mod:`steppables.steering_param` (``SteeringParam``, headless)
 ``cc3d.cpp``                      package
 ``cc3d.cpp.CompuCell``            :mod:`steppables.compucell`
 ``cc3d.cpp.PlayerPython``         :mod:`steppables.player_python` (Player settings: no-ops, said once)
@@ -58,7 +59,7 @@ def _package(name, doc):
 def build_modules() -> dict:
     from cc3dml import xmlutils as _xu
     from . import base, caller, compucell, compucellsetup, corespecs, iterators, player_python, project, pysteppables
-    from . import xmlsteer
+    from . import steering_param, xmlsteer
 
     cc3d = _package("cc3d", "cpm's CompuCell3D compatibility layer (installed only while a project runs)")
     cc3d.__version__ = CC3D_VERSION
@@ -98,6 +99,7 @@ def build_modules() -> dict:
         "cc3d.core.enums": enums,
         "cc3d.core.PyCoreSpecs": corespecs,
         "cc3d.core.CoreSpecsRegistry": specs_registry,
+        "cc3d.core.SteeringParam": steering_param,
         "cc3d.cpp": cpp,
         "cc3d.cpp.CompuCell": compucell,
         "cc3d.cpp.PlayerPython": player_python,

@@ -73,3 +73,16 @@ def test_unknown_macro_and_other_jinja_syntax_name_file_and_line(tmp_path):
     cc3d = make(tmp_path / "c", {"x_dim": {"values": []}})
     with pytest.raises(ParameterScanError, match="x_dim has no values"):
         rendered_project(str(cc3d), note=False)
+
+
+def test_steering_param_module_headless():
+    from steppables.compat import aliases
+    with aliases():
+        from cc3d.core.SteeringParam import SteeringParam
+        p = SteeringParam("target_surface", 20, enum=[10, 30], widget_name="ComboBox")
+        assert p.widget_name == "combobox" and p.enum == ["20", 10, 30] and p.val == 20 and p.item_type is int
+        assert SteeringParam("v", 2.0, 0, 10.0, 2, widget_name="slider").enum is None
+        with pytest.raises(AssertionError, match="not supported"):
+            SteeringParam("v", 1, widget_name="dial")
+        with pytest.raises(AssertionError, match="same type"):
+            SteeringParam("v", 1, enum=["a"], widget_name="pull-down")
