@@ -34,10 +34,7 @@ import numpy as np
 from cpm.cells import TYPE
 from cpm.energy.cell_vectors import VectorContactTerm
 from cpm.kernels.generic import Slot, F4, F8, I8
-# the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
-# (compose._fingerprint) hashes this module's source, not that one's, so after editing
-# eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
-from cpm.energy.focal_point_plasticity import eval_custom
+from cpm.kernels.expr import evaluate
 from cpm.kernels.jit import hot, term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -55,7 +52,7 @@ def pair_energy(a, b, D, B, nmol, code, consts, stack):
     for i in range(nmol):
         m1 = np.float64(D[a, i])
         for j in range(nmol):
-            e -= eval_custom(code, consts, stack, m1, np.float64(D[b, j]), 0.0) * B[i, j]
+            e -= evaluate(code, consts, stack, stack, m1, np.float64(D[b, j]), 0.0) * B[i, j]
     return e
 
 

@@ -20,10 +20,7 @@ import numpy as np
 from cpm.cells import TYPE
 from cpm.energy.cell_vectors import VectorContactTerm
 from cpm.kernels.generic import Slot, F4, F8, I8
-# the compiled formula evaluator is FocalPointPlasticity's: the kernel cache key
-# (compose._fingerprint) hashes this module's source, not that one's, so after editing
-# eval_custom clear $CPM_CACHE_DIR (or ~/.cache/cpm) before trusting a cached kernel of this term
-from cpm.energy.focal_point_plasticity import eval_custom
+from cpm.kernels.expr import evaluate
 from cpm.kernels.jit import hot, term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
@@ -51,7 +48,7 @@ def pair_energy(a, b, ci, jv, K, cfg, offset, code, consts, stack):
         elif fn == MIN:
             g = np.float64(ca if ca < cb else cb)
         else:
-            g = eval_custom(code, consts, stack, np.float64(ca), np.float64(cb), 0.0)
+            g = evaluate(code, consts, stack, stack, np.float64(ca), np.float64(cb), 0.0)
         return offset - g * K[ta, ci[b, TYPE]]
     if cfg[C_MEDIUM_LOCAL] != 0:
         return offset - np.float64(jv[a, 1])

@@ -51,6 +51,7 @@ from cpm.cells import ALIVE, CLUSTER, TYPE, VOLUME, XCM, YCM, ZCM
 from cpm.kernels.compose import TermKernel
 from cpm.energy.term import Term
 from cpm.kernels.generic import Slot, F4, F8, I8, U8
+from cpm.kernels.expr import evaluate
 from cpm.kernels.jit import OPTIONS, hot
 from cpm.kernels.state import CF, CI, DIMS, FIELD, PERIODIC
 from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
@@ -88,10 +89,6 @@ T_LISTED, T_N = 0, 1
 Y_LISTED, Y_TOTAL = 0, 1
 INT_MAX = 2147483647
 
-# law opcodes (cpm.model.expr.compile_law)
-OP_CONST, OP_VAR, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_NEG, OP_F1, OP_F2 = range(10)
-OP_MIN, OP_MAX, OP_SUM, OP_AVG = 10, 11, 12, 13
-OP_LT, OP_GT, OP_LE, OP_GE, OP_EQ, OP_NE = 14, 15, 16, 17, 18, 19
 
 
 # ============================================================================ link lists
@@ -297,114 +294,6 @@ def _precalc(sum_, V, p, inc, n):
 
 # ============================================================================ the law
 @hot
-def _func1(f, v):
-    if f == 0:
-        return math.sin(v)
-    if f == 1:
-        return math.cos(v)
-    if f == 2:
-        return math.tan(v)
-    if f == 3:
-        return math.asin(v)
-    if f == 4:
-        return math.acos(v)
-    if f == 5:
-        return math.atan(v)
-    if f == 6:
-        return math.sinh(v)
-    if f == 7:
-        return math.cosh(v)
-    if f == 8:
-        return math.tanh(v)
-    if f == 9:
-        return math.asinh(v)
-    if f == 10:
-        return math.acosh(v)
-    if f == 11:
-        return math.atanh(v)
-    if f == 12:
-        return math.log2(v)
-    if f == 13:
-        return math.log10(v)
-    if f == 14 or f == 15:
-        return math.log(v)
-    if f == 16:
-        return math.exp(v)
-    if f == 17:
-        return math.sqrt(v)
-    if f == 18:
-        return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-    if f == 19:
-        return np.rint(v)
-    return abs(v)
-
-
-@hot
-def eval_custom(code, consts, stack, lam, length, target):
-    """The compiled LinkConstituentLaw: a postfix program over a double stack (muParser is double)."""
-    sp = 0
-    for i in range(code.shape[0]):
-        op = code[i, 0]
-        arg = code[i, 1]
-        if op == OP_CONST:
-            stack[sp] = consts[arg]
-            sp += 1
-        elif op == OP_VAR:
-            stack[sp] = np.float64(lam) if arg == 0 else (np.float64(length) if arg == 1 else np.float64(target))
-            sp += 1
-        elif op == OP_NEG:
-            stack[sp - 1] = -stack[sp - 1]
-        elif op == OP_F1:
-            stack[sp - 1] = _func1(arg, stack[sp - 1])
-        elif op == OP_F2:
-            stack[sp - 2] = math.atan2(stack[sp - 2], stack[sp - 1])
-            sp -= 1
-        elif op >= OP_MIN and op <= OP_AVG:
-            v = stack[sp - arg]
-            for j in range(sp - arg + 1, sp):
-                w = stack[j]
-                if op == OP_MIN:
-                    v = w if w < v else v
-                elif op == OP_MAX:
-                    v = w if w > v else v
-                else:
-                    v += w
-            if op == OP_AVG:
-                v /= arg
-            sp -= arg
-            stack[sp] = v
-            sp += 1
-        else:
-            b = stack[sp - 1]
-            a = stack[sp - 2]
-            sp -= 1
-            if op == OP_ADD:
-                r = a + b
-            elif op == OP_SUB:
-                r = a - b
-            elif op == OP_MUL:
-                r = a * b
-            elif op == OP_DIV:
-                r = a / b
-            elif op == OP_POW:
-                r = a ** b
-            elif op == OP_LT:
-                r = 1.0 if a < b else 0.0
-            elif op == OP_GT:
-                r = 1.0 if a > b else 0.0
-            elif op == OP_LE:
-                r = 1.0 if a <= b else 0.0
-            elif op == OP_GE:
-                r = 1.0 if a >= b else 0.0
-            elif op == OP_EQ:
-                r = 1.0 if a == b else 0.0
-            else:
-                r = 1.0 if a != b else 0.0
-            stack[sp - 1] = r
-    return stack[sp - 1]
-
-
-@hot
 def _elastic(lam, length, target):
     """CompuCell3D's elasticLinkConstituentLaw: λ(L−L0)² with float32 operands and arithmetic."""
     d = length - target
@@ -415,7 +304,8 @@ def _elastic(lam, length, target):
 def law(P, lam, length, target):
     """The constituent law of float32 (λ, L, L0): elastic, or the custom LinkConstituentLaw (double)."""
     if P[P_CFG][C_LAW] != 0:
-        return eval_custom(P[P_CODE], P[P_CONST], P[P_STACK], lam, length, target)
+        st = P[P_STACK]
+        return evaluate(P[P_CODE], P[P_CONST], st, st, np.float64(lam), np.float64(length), np.float64(target))
     return _elastic(lam, length, target)
 
 
@@ -536,9 +426,10 @@ def _links_delta(P, S, X, skip, V, bx, by, bz, ax, ay, az, other_b, other_a):
                 lam = tabf[kind, tp, tx, T_LAM]
                 l0 = tabf[kind, tp, tx, T_L0]
             if custom:
-                eb = eval_custom(code, consts, stack, lam, lb, l0)
+                lam64, l064 = np.float64(lam), np.float64(l0)
+                eb = evaluate(code, consts, stack, stack, lam64, np.float64(lb), l064)
                 if V > 1:
-                    e += eval_custom(code, consts, stack, lam, lb + dl, l0) - eb
+                    e += evaluate(code, consts, stack, stack, lam64, np.float64(lb + dl), l064) - eb
                 else:
                     e -= eb
             else:
@@ -827,8 +718,9 @@ class FocalPointPlasticityTerm(Term):
     # ---------------------------------------------------------------- energy from scratch
     def law_value(self, lam: float, length: float, target: float) -> float:
         if self.cfg[C_LAW]:
-            return float(eval_custom(self.code, self.consts, self.stack.copy(), np.float32(lam),
-                                     np.float32(length), np.float32(target)))
+            st = self.stack.copy()
+            return float(evaluate(self.code, self.consts, st, st, np.float64(np.float32(lam)),
+                                  np.float64(np.float32(length)), np.float64(np.float32(target))))
         return float(lam) * (float(length) - float(target)) ** 2
 
     def link_length(self, sim, l: int) -> float:

@@ -6,9 +6,8 @@ CompuCell3D evaluates user formulas with muParser: FocalPointPlasticity's
 ReactionDiffusionSolverFE's ``<AdditionalTerm>``.  :func:`compile_law` turns such a text into
 a small postfix program (rows of ``(opcode, argument)``; only arithmetic, ``^``, comparisons,
 a fixed list of math functions, numbers, ``_pi``/``_e``, the evaluator's run-time variables
-and named constants) which the engine evaluates in compiled code (cpm/energy/focal_point_plasticity.py
-``eval_custom`` for up to three scalar variables, cpm/pde/expr.py ``eval_vars`` for a variable
-array).  :func:`evaluate_law` is the reference evaluator in Python (tests).  Anything else in
+and named constants) which the engine evaluates in compiled code: one evaluator for every user,
+cpm/kernels/expr.py ``evaluate`` (three scalar variables, and a variable array for more).  :func:`evaluate_law` is the reference evaluator in Python (tests).  Anything else in
 an expression raises :class:`LawError` with a hint.
 """
 from __future__ import annotations
@@ -62,7 +61,7 @@ def compile_law(expression: str, variables: Optional[dict[str, float]] = None,
     calls to other functions, names not defined — raises :class:`LawError`.
 
     ``max_builtins`` raises the number of run-time variables for evaluators that take them
-    as an array (ReactionDiffusionSolverFE's ``cpm.pde.expr.eval_vars``); ``ternary``
+    as an array (ReactionDiffusionSolverFE, ``cpm.kernels.expr.evaluate``); ``ternary``
     accepts muParser's ``c ? a : b`` (opcode ``OP_SEL``, which only that evaluator knows);
     ``unknown_hint`` replaces the hint of an unknown name when no close match exists.
     """

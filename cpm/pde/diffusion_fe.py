@@ -38,7 +38,7 @@ import numpy as np
 from numba import njit
 
 from cpm.cells import TYPE
-from cpm.energy.focal_point_plasticity import eval_custom
+from cpm.kernels.expr import evaluate
 from cpm.model.diffusion import NTYPES, field_substeps, type_tables as _type_tables
 from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC, BC_VALUE
 from cpm.neighbors import neighbor_index, offsets as neighbor_offsets
@@ -303,15 +303,15 @@ def secrete_on_contact(c, field, ci, has_row, has, val, off, per, nx, ny, nz):
                         c[p] = cur + val[t, u]
 
 
-@njit(**{**OPT, "cache": False})                            # not cached: it calls FPP's eval_custom,
-def fill_expression(c, code, consts, stack, nx, ny, nz):      # whose edits numba's cache would not see
+@njit(**OPT)
+def fill_expression(c, code, consts, stack, nx, ny, nz):
     """InitialConcentrationExpression: muParser's double value at (x, y, z), stored as float."""
     NX = nx + 2
     NY = ny + 2
     for z in range(nz):
         for y in range(ny):
             for x in range(nx):
-                v = eval_custom(code, consts, stack, np.float64(x), np.float64(y), np.float64(z))
+                v = evaluate(code, consts, stack, stack, np.float64(x), np.float64(y), np.float64(z))
                 c[(x + 1) + NX * ((y + 1) + NY * (z + 1))] = np.float32(v)
 
 

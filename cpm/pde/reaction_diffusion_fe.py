@@ -38,7 +38,7 @@ from numba import njit
 from cpm.pde.diffusion_fe import (FLT_EPS, K_PERIODIC, DiffusionSolverFE, _Field, bc_ghosts, field_substeps,
                                   fill_types, prep_type_ghosts)
 from cpm.model.expr import compile_vars, is_zero
-from cpm.pde.expr import eval_vars
+from cpm.kernels.expr import evaluate
 
 from cpm.kernels.jit import OPTIONS as OPT
 BUILTINS = ("CellType", "x", "y", "z")
@@ -89,7 +89,8 @@ def rd_field(c, out, storage, rows, tp, diff, decay, flat, variable, has_term, c
                     vars[3] = np.float64(z - 1)
                     for j in range(nf):
                         vars[4 + j] = np.float64(storage[rows[j], p])
-                    u = np.float32(np.float64(u) + dt64 * eval_vars(code, consts, stack, vars))
+                    r = evaluate(code, consts, stack, vars, vars[0], vars[1], vars[2])
+                    u = np.float32(np.float64(u) + dt64 * r)
                 out[p] = u
 
 

@@ -12,6 +12,7 @@ import pytest
 from cpm.model.expr import compile_law, evaluate_law
 from cpm.model.spec import ContactParams, PluginSpec
 from cpm.energy import focal_point_plasticity as F
+from cpm.kernels.expr import evaluate
 from cpm.simulation import Simulation
 from steppables.facades import of
 from tests.energy.test_fpp_support import check_bookkeeping, fpp_model, fpp_plugin, get_plugin, term_of
@@ -344,5 +345,5 @@ def test_compiled_custom_law_matches_reference():
         stack = np.zeros(depth + 1)
         for _ in range(20):
             lam, L, T = (np.float32(v) for v in rs.uniform(0.1, 20, 3))
-            got = F.eval_custom(code, cst, stack, lam, L, T)
+            got = evaluate(code, cst, stack, stack, np.float64(lam), np.float64(L), np.float64(T))
             assert got == pytest.approx(evaluate_law(prog, consts, float(lam), float(L), float(T)), rel=1e-13)
