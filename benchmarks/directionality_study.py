@@ -41,6 +41,7 @@ MIRROR_RUNS = 48
 # 12 runs × 4 zones of 200, seeds 101-112, T = 50, right-facing only
 CC3D_424 = {"n": 48, "D_um": 45.6, "sigma_circular_deg": 19.6, "mean_direction_deg": 2.9, "cycles": 50, "zone": 200}
 BISECT = (("sweep_at_mcs0", False), ("connectivity_penalty", 64.0))
+MIN_SHOWN = 20                 # pooled runs a setting needs to enter the tables
 
 
 def rotations(version, cycles, zone, switches=()):
@@ -121,8 +122,8 @@ def report(a) -> int:
         for v, sw in labels:
             sub = {s: x for s, x in got.items() if s.cycles == T and s.zone == zone and s.version == v
                    and s.switches == tuple(sw) and s.genome_name in S.ROTATIONS}
-            if not sub or not sum(len(x) for x in sub.values()):
-                continue
+            if not sub or sum(len(x) for x in sub.values()) < MIN_SHOWN:
+                continue                      # a phase barely started: left out of the tables (runs in the JSON)
             lab = S.Setting(S.ROTATIONS[0], version=v, switches=tuple(sw)).label
             pv = S.pool(sub)
             sm = S.summary(pv)
