@@ -48,6 +48,7 @@ class RunResult:
     stopped: bool = False
     seconds: float = 0.0               # wall time of the MCS loop, compilation excluded
     replay: object = None              # ReplayResult for TestRun scenes
+    replay_skipped: Optional[str] = None   # TestRun scene whose run had no sweep to replay: why
     trace_path: Optional[str] = None
     interrupted: Optional[str] = None  # signal name ("SIGINT", "SIGTERM") when a signal stopped the run
 
@@ -219,6 +220,11 @@ class Runner:
                     self.progress(mcs, self.steps, time.perf_counter() - t_loop)
             res.seconds = time.perf_counter() - t_loop
             res.stopped = broke
+            if replay_pending and not broke:
+                res.replay_skipped = (f"no sweep ran in {res.mcs} MCS (CompuCell3D {sim.semantics.label} "
+                                      f"semantics {'skip' if not self.sweep_at_mcs0 else 'sweep at'} MCS 0), so the "
+                                      f"recorded trace was not replayed; traces recorded by CompuCell3D < 4.7 "
+                                      f"(which swept at MCS 0) need --cc3d-version 4.2.4")
             if res.stopped:
                 for s in ordered:
                     if hasattr(s, "on_stop"):
@@ -231,8 +237,9 @@ class Runner:
                 res.seconds = time.perf_counter() - t_loop
 
     def _read_replay_trace(self):
-        """The <TestRun/> scene's recorded trace (potts_data_output.csv beside the project or
-        model); :class:`cpm.io.trace.TraceError` names the file when it is missing or broken."""
+        """The <TestRun/> scene's recorded trace (potts_data_output.csv beside the project or model,
+        or in the project folder above a bare Simulation/<model>.xml); :class:`cpm.io.trace.TraceError`
+        names the file when it is missing or broken."""
         from cpm.io.trace import TraceError, read_trace
         sim = self.sim
         path = sim.model.potts_trace_path if hasattr(sim.model, "potts_trace_path") else None
@@ -240,6 +247,10 @@ class Runner:
             base = os.path.dirname(sim.model.project.path) if sim.model.project else \
                 os.path.dirname(sim.model.source_file or ".")
             path = os.path.join(base, "potts_data_output.csv")
+            up = os.path.join(os.path.dirname(os.path.abspath(base)), "potts_data_output.csv")
+            if not os.path.exists(path) and os.path.basename(os.path.abspath(base)) == "Simulation" and \
+                    os.path.exists(up):
+                path = up                   # a bare Simulation/<model>.xml: the project folder above
         if not os.path.exists(path):
             raise TraceError(f"{path}: <TestRun/> replays CompuCell3D's recorded trace, but there is no "
                              f"potts_data_output.csv here (record one with <TestOutputGenerate/> in CompuCell3D)")

@@ -1,7 +1,8 @@
 """<Steppable Type="PIFInitializer"><PIFName>path</PIFName>: cells from a PIF file.
 
 The path is resolved against the project folder (the .cc3d file's folder, or the XML
-file's folder for a bare .xml; ``base_dir`` for Python-built XML).  The file is read
+file's folder for a bare .xml, and for a bare XML in a project's ``Simulation`` folder the
+project folder above it when the file is not beside the XML; ``base_dir`` for Python-built XML).  The file is read
 here and every box checked (0 <= low <= high < dim on each axis, type name defined),
 so the engine gets validated boxes.
 """
@@ -25,6 +26,15 @@ def resolve(name: str, base_dir) -> str:
     return os.path.normpath(os.path.join(base, name))
 
 
+def project_fallback(name: str, base_dir):
+    """For a bare XML inside a CompuCell3D project's ``Simulation`` folder: ``name`` against the
+    project folder above it (projects write their paths as ``Simulation/...`` relative to the .cc3d
+    file's folder), else None."""
+    if not base_dir or os.path.basename(os.path.normpath(os.path.abspath(base_dir))) != "Simulation":
+        return None
+    return os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(base_dir)), name))
+
+
 def parse(el, ctx):
     ctx.check_children(el, ("PIFName",), "the PIFInitializer steppable")
     name_el = ctx.first(el, "PIFName")
@@ -40,15 +50,15 @@ def parse(el, ctx):
                           "would not find it", "use a path relative to the project folder")
     path = resolve(name, ctx.base_dir)
     src = ctx.src(el)
-    quote = check_inside(ctx, name_el, "PIF file", path)
+    folder = ctx.base_dir
+    alt = project_fallback(name, ctx.base_dir)
+    if not os.path.isfile(path) and alt is not None and os.path.isfile(alt):
+        path, folder = alt, os.path.dirname(os.path.abspath(ctx.base_dir))    # the project folder
+    quote = check_inside(ctx, name_el, "PIF file", path, folder=folder)
     if not os.path.isfile(path):
-        hint = None
-        if ctx.base_dir:
-            alt = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(ctx.base_dir)), name))
-            if os.path.isfile(alt):
-                hint = (f"{alt} exists: PIFName is relative to the project folder (the .cc3d "
-                        f"file's folder); load the .cc3d project, or give base_dir")
-        ctx.error(name_el, f"PIF file not found: {path}", hint)
+        ctx.error(name_el, f"PIF file not found: {path}",
+                  "PIFName is relative to the project folder (the .cc3d file's folder, or the folder above "
+                  "a bare Simulation/<model>.xml)")
         return PIFInitializerSpec(path=path, source=src)
     try:
         boxes = read_pif(path, quote=quote)

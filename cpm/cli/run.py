@@ -118,6 +118,9 @@ def interrupted_line(e, steps, out, newline: bool = False) -> str:
 
 def replay_status(result) -> int:
     """Report a <TestRun/> replay (if the run had one): 0 when it agrees with CompuCell3D."""
+    if result is not None and result.replay is None and getattr(result, "replay_skipped", None):
+        print(f"TestRun NOT checked: {result.replay_skipped}", file=sys.stderr)
+        return 1
     if result is None or result.replay is None:
         return 0
     r = result.replay
