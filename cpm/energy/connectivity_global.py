@@ -25,7 +25,8 @@ cell's pixels there (plus tgt for new, which must then touch new through a 1st-o
 neighbour) must be connected among themselves through 1st-order neighbours; otherwise +1
 for that cell (if subject).  An old cell without pixels in the block passes.
 
-Legacy per-cell API ``setConnectivityStrength(cell, s)``: with the legacy algorithm a cell
+Legacy per-cell strength (``term.strength``; CompuCell3D's ``setConnectivityStrength(cell, s)`` is its facade,
+steppables/facades/connectivity_global.py): with the legacy algorithm a cell
 that is neither ``connectivityOn`` nor on by type but has a non-zero strength is subject as
 the *losing* cell, its violations counting ``s`` instead of 1 (CompuCell3D never reads the
 strength of the gaining cell; FastAlgorithm ignores it).
@@ -283,15 +284,6 @@ class ConnectivityGlobalTerm(Term):
     def is_subject(self, sim, cell_id: int) -> bool:
         """connectivityOn or on by type (the legacy strength aside)."""
         return bool(_subject(int(cell_id), sim.cells.ci, self.by_type))
-
-    def setConnectivityStrength(self, cell, strength: float) -> None:
-        c = int(getattr(cell, "id", cell))
-        if c > 0:
-            self.strength[c] = float(strength)
-
-    def getConnectivityStrength(self, cell) -> float:
-        c = int(getattr(cell, "id", cell))
-        return float(self.strength[c]) if c > 0 else 0.0
 
 
 # the generic kernel's slot(s) for this term (cpm/kernels/generic.py): the params tuple's numba type

@@ -13,14 +13,15 @@ Optional hooks (all with ``sim``, the Simulation):
     before_sweep(sim)        Python-side work before every MCS (FPP's MCS counter, ...)
     resize(sim) -> params    the cell table grew: the term's new params tuple
     steer(spec, sim)         steering with a new PluginSpec (the kernel reads the new params)
-    python_plugin(sim)       the CompuCell3D plugin object steppables see (see
-                             steppables/plugins.py; facades move to steppables/ over time)
+
+CompuCell3D's Python plugin objects are not terms' business: they are facades in
+steppables/facades/, named by the plugin's descriptor.
 """
 from __future__ import annotations
 
 from typing import ClassVar
 
-HOOKS = ("before_sweep", "resize", "steer", "python_plugin")
+HOOKS = ("before_sweep", "resize", "steer")
 
 
 class Term:
