@@ -36,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpm import rng as rngmod
+from cpm.io.division import orientation
 
 from .base import SteppableBasePy
 from .cells import cell_id_of
@@ -180,47 +181,8 @@ class MitosisSteppable:
     def _orientation(self, p: np.ndarray) -> OrientationVectors:
         if len(p) == 0:
             return OrientationVectors()
-        r = p - p.sum(axis=0) * (1.0 / len(p))
-        if self._plane is None:
-            return self._orientation_3d(r, len(p))
-        # the lattice plane's two axes (a, b) and the 2x2 tensor [[Σb², −Σab], [−Σab, Σa²]]
-        a_ax, b_ax = {0: (0, 1), 1: (0, 2), 2: (1, 2)}[self._plane]
-        a, b = r[:, a_ax], r[:, b_ax]
-        i00, i01, i11 = (b * b).sum(), -(a * b).sum(), (a * a).sum()
-        radical = 0.5 * np.sqrt((i00 - i11) ** 2 + 4.0 * i01 * i01)
-        lmax = 0.5 * (i00 + i11) + radical
-        v = np.zeros(3)
-        if i01 != 0.0:
-            v[a_ax], v[b_ax] = i01, lmax - i00
-            v /= np.sqrt(v @ v)
-        elif i00 > i11:
-            v[b_ax] = 1.0
-        else:
-            v[a_ax] = 1.0
-        major = np.zeros(3)
-        major[a_ax], major[b_ax] = -v[b_ax], v[a_ax]
-        return OrientationVectors(v, major)
-
-    @staticmethod
-    def _orientation_3d(r: np.ndarray, volume: int) -> OrientationVectors:
-        x, y, z = r[:, 0], r[:, 1], r[:, 2]
-        I = np.array([[(y * y + z * z).sum(), -(x * y).sum(), -(x * z).sum()],
-                      [-(x * y).sum(), (x * x + z * z).sum(), -(y * z).sum()],
-                      [-(x * z).sum(), -(y * z).sum(), (x * x + y * y).sum()]])
-        roots = np.linalg.eigvalsh(I)
-        vecs = []
-        with np.errstate(all="ignore"):
-            for lam in roots:
-                vx = (I[0, 2] * (I[1, 1] - lam) - I[1, 2] * I[0, 1]) / (I[1, 2] * (I[0, 0] - lam) - I[0, 1] * I[0, 2])
-                vy = 1.0
-                vz = (I[0, 2] * vx + I[1, 2] * vy) / (lam - I[2, 2])
-                if np.isnan(vx) or np.isnan(vz):
-                    return OrientationVectors()      # CompuCell3D: no division when a component is NaN
-                vecs.append((vx, vy, vz))
-            s = roots.sum()
-            axes = [np.sqrt((2.5 / volume) * (s - 2.0 * roots[i])) for i in range(3)]
-        order = sorted(range(3), key=lambda i: (axes[i], i))
-        return OrientationVectors(vecs[order[0]], vecs[order[2]])
+        o = orientation(p, self._plane)            # None: CompuCell3D divides nothing (a NaN component)
+        return OrientationVectors() if o is None else OrientationVectors(*o)
 
     def _create_child(self, child_xyz):
         s = self._session

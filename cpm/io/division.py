@@ -29,10 +29,13 @@ def _plane(dims):
     return 2 if dims[0] == 1 else 1 if dims[1] == 1 else 0 if dims[2] == 1 else None
 
 
-def semimajor_vector(p: np.ndarray, plane) -> np.ndarray:
-    """The semimajor vector of pixels ``p`` ((n, 3) float), or zeros where CompuCell3D gets none."""
+def orientation(p: np.ndarray, plane):
+    """(semiminor, semimajor) vectors of pixels ``p`` ((n, 3) float) as CompuCell3D's
+    MitosisSteppable computes them (``plane``: the 2D lattice plane 0 xy / 1 xz / 2 yz, None in 3D),
+    or None where CompuCell3D gets none (a NaN component of a 3D eigenvector)."""
     r = p - p.sum(axis=0) * (1.0 / len(p))
     if plane is not None:
+        # the lattice plane's two axes (a, b) and the 2x2 tensor [[Σb², −Σab], [−Σab, Σa²]]
         a_ax, b_ax = {0: (0, 1), 1: (0, 2), 2: (1, 2)}[plane]
         a, b = r[:, a_ax], r[:, b_ax]
         i00, i01, i11 = (b * b).sum(), -(a * b).sum(), (a * a).sum()
@@ -47,7 +50,7 @@ def semimajor_vector(p: np.ndarray, plane) -> np.ndarray:
             v[a_ax] = 1.0
         major = np.zeros(3)
         major[a_ax], major[b_ax] = -v[b_ax], v[a_ax]
-        return major
+        return v, major
     x, y, z = r[:, 0], r[:, 1], r[:, 2]
     inertia = np.array([[(y * y + z * z).sum(), -(x * y).sum(), -(x * z).sum()],
                         [-(x * y).sum(), (x * x + z * z).sum(), -(y * z).sum()],
@@ -60,12 +63,18 @@ def semimajor_vector(p: np.ndarray, plane) -> np.ndarray:
             vx = (i[0, 2] * (i[1, 1] - lam) - i[1, 2] * i[0, 1]) / (i[1, 2] * (i[0, 0] - lam) - i[0, 1] * i[0, 2])
             vz = (i[0, 2] * vx + i[1, 2]) / (lam - i[2, 2])
             if np.isnan(vx) or np.isnan(vz):
-                return np.zeros(3)
+                return None
             vecs.append((vx, 1.0, vz))
         s = roots.sum()
         axes = [np.sqrt((2.5 / len(p)) * (s - 2.0 * roots[k])) for k in range(3)]
     order = sorted(range(3), key=lambda k: (axes[k], k))
-    return np.array(vecs[order[2]], dtype=np.float64)
+    return np.array(vecs[order[0]], dtype=np.float64), np.array(vecs[order[2]], dtype=np.float64)
+
+
+def semimajor_vector(p: np.ndarray, plane) -> np.ndarray:
+    """The semimajor vector of pixels ``p`` ((n, 3) float), or zeros where CompuCell3D gets none."""
+    o = orientation(p, plane)
+    return np.zeros(3) if o is None else o[1]
 
 
 def divide_along_minor_axis(sim, cid: int, stream: Stream):
