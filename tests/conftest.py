@@ -15,9 +15,11 @@ os.environ.setdefault("CPM_KERNEL", "generic")
 
 
 def pytest_configure(config):
-    """The whole suite (no test paths given, e.g. the README's ``python3 -m pytest -q``) runs on
-    one pytest-xdist worker per core unless ``-n`` says otherwise (``-n 0``: one process); a run
+    """With CPM_TEST_WORKERS=auto, the whole suite (no test paths given, e.g. the README's
+    ``python3 -m pytest -q``) runs on one pytest-xdist worker per core unless ``-n`` says otherwise (``-n 0``: one process); a run
     of chosen files stays in one process (no worker start-up)."""
+    if os.environ.get("CPM_TEST_WORKERS", "0") != "auto":   # off by default: the first cold xdist run
+        return                                              # (2026-12-21) had 127 failures, not yet explained
     if hasattr(config, "workerinput") or not _whole_suite(config) or not config.pluginmanager.hasplugin("xdist"):
         return
     if config.getoption("numprocesses", None) is not None or config.getoption("usepdb", False) \
