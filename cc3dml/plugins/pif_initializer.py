@@ -57,8 +57,7 @@ def parse(el, ctx):
     quote = check_inside(ctx, name_el, "PIF file", path, folder=folder)
     if not os.path.isfile(path):
         ctx.error(name_el, f"PIF file not found: {path}",
-                  "PIFName is relative to the project folder (the .cc3d file's folder, or the folder above "
-                  "a bare Simulation/<model>.xml)")
+                  None if alt is None else f"not at {alt} in the project folder above Simulation/ either")
         return PIFInitializerSpec(path=path, source=src)
     try:
         boxes = read_pif(path, quote=quote)

@@ -21,6 +21,7 @@ from cpm import api
 from cpm.cells import CONN_ON, TYPE
 from cpm.io.trace import read_trace, replay
 from cpm.run import Runner
+from steppables.facades import of
 from tests.conftest import CONFORMANCE, scene
 from tests.conformance.test_exact_stream import compare_traces
 
@@ -34,7 +35,7 @@ def apply_steppable(name, sim):
     for c in sim.cells.alive_ids():
         t = ci[c, TYPE]
         if name == "elongationFlexTest_test_run" and t in (1, 2):
-            lc.setLengthConstraintData(int(c), 20, 20 if t == 1 else 30)
+            of(lc).setLengthConstraintData(int(c), 20, 20 if t == 1 else 30)     # the steppable's call
             ci[c, CONN_ON] = 1
         elif name == "connectivity_elongation_fast_test_run" and t in (1, 2):
             ci[c, CONN_ON] = 1

@@ -55,16 +55,21 @@ def test_load_model_from_project_resolves_pif_against_project_folder(tmp_path):
     assert load_model(p, cc3d_version="4.8.0").cc3d_version == "4.8.0"      # explicit override wins
 
 
-def test_bare_xml_resolves_pif_against_its_own_folder(tmp_path):
+def test_bare_xml_in_simulation_folder_resolves_pif_against_the_project_folder(tmp_path):
+    """A bare Simulation/model.xml of a project: PIFName (written relative to the project folder, as
+    CompuCell3D projects do) is not beside the XML, so it is found in the project folder above."""
     p = make_project(tmp_path, FULL)
+    m = load_model(tmp_path / "Simulation" / "model.xml")
+    assert m.cc3d_version is None and m.project is None
+    assert m.initializers[0].path == str(tmp_path / "Simulation" / "cells.piff")
+    m = load_model(tmp_path / "Simulation" / "model.xml", base_dir=tmp_path)
+    assert m.initializers[0].path == str(tmp_path / "Simulation" / "cells.piff")
+    (tmp_path / "Simulation" / "cells.piff").unlink()
     with pytest.raises(ModelErrors) as ei:
         load_model(tmp_path / "Simulation" / "model.xml")
     (msg,) = ei.value.messages()
     assert f"PIF file not found: {tmp_path / 'Simulation' / 'Simulation' / 'cells.piff'}" in msg
-    assert f"{tmp_path / 'Simulation' / 'cells.piff'} exists" in msg          # the hint points the way
-    m = load_model(tmp_path / "Simulation" / "model.xml", base_dir=tmp_path)
-    assert m.cc3d_version is None and m.project is None
-    assert m.initializers[0].path == str(tmp_path / "Simulation" / "cells.piff")
+    assert f"not at {tmp_path / 'Simulation' / 'cells.piff'} in the project folder" in msg     # both places named
     assert p.exists()
 
 

@@ -52,7 +52,13 @@ def test_named_genomes_match_the_papers_table():
              "evolved-4": "5350055444554445544455543", "hand-crafted": "4444444444544455545555555",
              "hand-crafted-right": RIGHT, "hand-crafted-up": "4455544455444554445544555",
              "hand-crafted-left": "5555555555544454444444444", "hand-crafted-down": "5554455444554445544455544"}
-    assert {k: str(v["genome"]) for k, v in n.items()} == table
+    assert {k: str(n[k]["genome"]) for k in table} == table
+    for k, v in n.items():                  # the rest are derived: a mirror image of a table entry
+        if k in table:
+            continue
+        src = str(n[v["mirror_of"]]["genome"])
+        rows = [src[5 * i:5 * i + 5] for i in range(5)]
+        assert str(v["genome"]) == "".join(r[::-1] for r in rows), k      # position j of each row -> 4 - j
 
 
 def test_the_four_rotations_are_quarter_turns_of_the_right_facing_genome():

@@ -6,8 +6,8 @@ from cpm.kernels.compose import TermKernel, _fingerprint, _jit_deps
 def test_dependencies_follow_jitted_helpers_into_other_modules():
     deps = set()
     _jit_deps("cpm.energy.adhesion_flex", deps)
-    # AdhesionFlex's binding formula runs FocalPointPlasticity's compiled expression evaluator
-    assert {"cpm.energy.adhesion_flex", "cpm.energy.focal_point_plasticity", "cpm.neighbors"} <= deps
+    # AdhesionFlex's binding formula runs the compiled expression evaluator (cpm/kernels/expr.py)
+    assert {"cpm.energy.adhesion_flex", "cpm.kernels.expr", "cpm.neighbors"} <= deps
     assert "cpm.simulation" not in deps
 
 
@@ -16,7 +16,7 @@ def test_fingerprint_changes_when_a_dependency_changes(monkeypatch):
     before = _fingerprint([tk])
     real = compose._module_source
     monkeypatch.setattr(compose, "_module_source",
-                        lambda d: real(d) + ("# edited" if d == "cpm.energy.focal_point_plasticity" else ""))
+                        lambda d: real(d) + ("# edited" if d == "cpm.kernels.expr" else ""))
     assert _fingerprint([tk]) != before
     monkeypatch.setattr(compose, "_module_source",
                         lambda d: real(d) + ("# edited" if d == "cpm.protocell.evolve" else ""))
