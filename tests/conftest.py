@@ -15,11 +15,13 @@ os.environ.setdefault("CPM_KERNEL", "generic")
 
 
 def pytest_configure(config):
-    """With CPM_TEST_WORKERS=auto, the whole suite (no test paths given, e.g. the README's
-    ``python3 -m pytest -q``) runs on one pytest-xdist worker per core unless ``-n`` says otherwise (``-n 0``: one process); a run
-    of chosen files stays in one process (no worker start-up)."""
-    if os.environ.get("CPM_TEST_WORKERS", "0") != "auto":   # off by default: the first cold xdist run
-        return                                              # (2026-12-21) had 127 failures, not yet explained
+    """The whole suite (no test paths given, e.g. the README's ``python3 -m pytest -q``) runs on one
+    pytest-xdist worker per core unless ``-n`` says otherwise (``-n 0``, or CPM_TEST_WORKERS=0: one
+    process); a run of chosen files stays in one process (no worker start-up).  (The cold xdist run
+    with 127 failures on 2026-12-21 was of bcc9e88, whose tree lacked the FPP and Chemotaxis facade
+    modules deleted in babeb6d; at 24538a1 the xdist run had 9 failures, all real and fixed in 1e5c339.)"""
+    if os.environ.get("CPM_TEST_WORKERS", "auto") != "auto":
+        return
     if hasattr(config, "workerinput") or not _whole_suite(config) or not config.pluginmanager.hasplugin("xdist"):
         return
     if config.getoption("numprocesses", None) is not None or config.getoption("usepdb", False) \
