@@ -103,7 +103,7 @@ def read_project(path: str, diag: Diagnostics) -> Optional[ProjectSpec]:
         spec.pif_file = resolve(f)
         if spec.pif_file:
             check_inside(ctx, f, "PIFFile", spec.pif_file, folder)
-    for tag in ("ParameterScan", "SerializeSimulation", "RestartSimulation"):
+    for tag in ("SerializeSimulation", "RestartSimulation"):      # <ParameterScan>: steppables/param_scan.py
         e = ctx.first(root, tag)
         if e is not None:
             ctx.warn(e, f"<{tag}> is not supported and is ignored")
