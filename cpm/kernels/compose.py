@@ -521,7 +521,7 @@ def check_params_layout(terms) -> None:
 
 def _jit_deps(module: str, seen: set) -> None:
     """Add ``module`` and, transitively, every cpm module whose jitted functions it holds
-    (a term calling another module's helper, e.g. FPP's ``eval_custom``): the kernel cache
+    (a term calling another module's helper, e.g. cpm.kernels.expr's ``evaluate``): the kernel cache
     key must change when any code the kernel can call changes."""
     if module in seen:
         return
