@@ -39,6 +39,8 @@ def test_the_cache_frees_a_finished_run_and_a_dead_facade_raises():
     n = len(facades._FACADES)
     del sim
     gc.collect()
-    assert term() is None and len(facades._FACADES) == n - 1
+    # the cache held the term only weakly (it is gone) and dropped its entry; other tests' dead
+    # terms in this process may be collected by the same gc.collect(), so at least one entry went
+    assert term() is None and len(facades._FACADES) <= n - 1
     with pytest.raises(ReferenceError, match="no longer exists"):
         api.getAdhesionMoleculeNameVec()
