@@ -126,13 +126,11 @@ def touch(c, s, d, tn, ta, tcnt, flags):
 
 
 @hot
-def after(idx, x, y, z, new, old, S, P):
-    """After the copy old → new at idx (field already holds new): NeighborTracker's common
-    surfaces (the same final counts as CompuCell3D's old-then-new loops; rows are unordered
-    sets), then the entries of new and old."""
-    field, dims, per, ci, tn, ta, tcnt = S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[P_TN], P[P_TA], P[P_TCNT]
-    flags, off1, flat1 = P[P_FLAGS], P[P_OFF1], P[P_FLAT1]
-    inner = interior(x, y, z, P[P_MARGIN1], dims)
+def track_surfaces(idx, x, y, z, new, old, field, dims, per, off1, flat1, margin1, tn, ta, tcnt, flags):
+    """NeighborTracker's common surfaces after the copy old -> new at idx (field already holds new),
+    over the first-order offsets off1: the same final counts as CompuCell3D's old-then-new loops
+    (ContactLocalFlex and Viscosity keep these sets)."""
+    inner = interior(x, y, z, margin1, dims)
     for k in range(off1.shape[0]):
         q = neighbor_at(idx, x, y, z, k, off1, flat1, inner, dims, per)
         if q < 0:
@@ -142,6 +140,16 @@ def after(idx, x, y, z, new, old, S, P):
             touch(old, s, -1, tn, ta, tcnt, flags)
         if s != new:
             touch(new, s, 1, tn, ta, tcnt, flags)
+
+
+@hot
+def after(idx, x, y, z, new, old, S, P):
+    """After the copy old → new at idx (field already holds new): NeighborTracker's common
+    surfaces (the same final counts as CompuCell3D's old-then-new loops; rows are unordered
+    sets), then the entries of new and old."""
+    field, dims, per, ci, tn, ta, tcnt = S[FIELD], S[DIMS], S[PERIODIC], S[CI], P[P_TN], P[P_TA], P[P_TCNT]
+    flags, off1, flat1 = P[P_FLAGS], P[P_OFF1], P[P_FLAT1]
+    track_surfaces(idx, x, y, z, new, old, field, dims, per, off1, flat1, P[P_MARGIN1], tn, ta, tcnt, flags)
     nb = P[P_NB]
     Jl = P[P_JL]
     cnt = P[P_CNT]

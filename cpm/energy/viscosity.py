@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 from cpm.cells import TYPE, VOLUME, XCM
-from cpm.energy.contact_local_flex import WIDTH, _grown, _widened, touch
+from cpm.energy.contact_local_flex import WIDTH, _grown, _widened, track_surfaces
 from cpm.energy.external_potential import _inv_diff, _precalc
 from cpm.energy.term import Term
 from cpm.kernels.compose import TermKernel
@@ -71,17 +71,8 @@ def after(idx, x, y, z, new, old, S, P):
             else:
                 prev[c, a] = last[c, a]
             last[c, a] = cf[c, XCM + a]
-    off1, flat1 = P[P_OFF1], P[P_FLAT1]
-    inner = interior(x, y, z, P[P_MARGIN1], dims)
-    for k in range(off1.shape[0]):
-        q = neighbor_at(idx, x, y, z, k, off1, flat1, inner, dims, per)
-        if q < 0:
-            continue
-        s = field[q]
-        if s != old:
-            touch(old, s, -1, tn, ta, tcnt, flags)
-        if s != new:
-            touch(new, s, 1, tn, ta, tcnt, flags)
+    track_surfaces(idx, x, y, z, new, old, field, dims, per, P[P_OFF1], P[P_FLAT1], P[P_MARGIN1], tn, ta, tcnt,
+                   flags)
 
 
 @hot
