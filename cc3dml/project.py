@@ -36,6 +36,28 @@ def effective_version(override: Optional[str], project: Optional[ProjectSpec]) -
     return None
 
 
+def case_insensitive_match(path: str) -> Optional[str]:
+    """The one existing path equal to ``path`` but for letter case (component by component, from
+    the deepest existing folder), or None when there is none or more than one.  CompuCell3D reads
+    the .cc3d file's paths as written, so a project made on Windows or macOS may name
+    ``Simulation/DIffusionSolverFE_3D.xml`` for ``Simulation/DiffusionSolverFE_3D.xml``."""
+    head, parts = path, []
+    while head and not os.path.exists(head):
+        head, tail = os.path.split(head)
+        if not tail:
+            return None
+        parts.append(tail)
+    for part in reversed(parts):
+        try:
+            names = [n for n in os.listdir(head) if n.lower() == part.lower()]
+        except OSError:
+            return None
+        if len(names) != 1:
+            return None
+        head = os.path.join(head, names[0])
+    return head if parts else None
+
+
 def read_project(path: str, diag: Diagnostics) -> Optional[ProjectSpec]:
     """Parse a .cc3d file, recording problems in ``diag``."""
     path = os.path.abspath(path)
@@ -66,7 +88,15 @@ def read_project(path: str, diag: Diagnostics) -> Optional[ProjectSpec]:
         if not text:
             ctx.error(el, f"empty <{el.tag}>")
             return None
-        return os.path.normpath(os.path.join(folder, text))
+        path = os.path.normpath(os.path.join(folder, text))
+        other = case_insensitive_match(path) if not os.path.exists(path) else None
+        if other is not None:
+            ctx.warn(el, f"<{el.tag}> names {text}, which does not exist; {os.path.relpath(other, folder)} differs "
+                         f"only in letter case and is used, as CompuCell3D finds it on a case-insensitive file "
+                         f"system (Windows, macOS; on Linux CompuCell3D cannot open it)",
+                     f"write <{el.tag}>{os.path.relpath(other, folder)}</{el.tag}> so the project opens everywhere")
+            return other
+        return path
 
     spec = ProjectSpec(path=path, version=root.get("version"), folder=folder)
     if spec.version is not None and not is_version(spec.version):
