@@ -454,12 +454,21 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
             except AttributeError:
                 raise KeyError(f"Could not locate attribute: {attrib_name} in a cell object") from None
 
-    # ------------------------------------------------------------------ parameter scans (none in cpm)
+    # ------------------------------------------------------------------ parameter scans
     def parameter_scan_main_output_folder(self):
-        return None        # not a parameter-scan run (CompuCell3D answers None then too)
+        """None outside a parameter scan (as CompuCell3D).  A ParameterScan project runs its first
+        parameter set as iteration 0 (steppables/param_scan.py); CompuCell3D would write that
+        iteration in MAIN/scan_iteration_0/<project> and answer MAIN here: cpm's one-iteration scan
+        has one folder, the run's output folder, so it is MAIN too."""
+        if _setup.persistent_globals.parameter_scan_iteration is None or self.output_dir is None:
+            return None
+        return Path(self.output_dir)
 
     def open_file_in_parameter_scan_main_output_folder(self, file_name, mode="w", **kwds):
-        return None, None
+        folder = self.parameter_scan_main_output_folder()
+        if folder is None:
+            return None, None
+        return self.open_file(folder.joinpath(file_name), mode=mode)
 
     def initialize_automatic_tasks(self):
         pass
@@ -540,6 +549,15 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
         return None
 
     getAnchorFocalPointPlasticityDataList = get_anchor_focal_point_plasticity_data_list
+
+    def get_elasticity_data_list(self, cell):
+        """The cell's ElasticityTracker entries (live ElasticityTrackerData views), None without the tracker."""
+        if self.elasticity_tracker_plugin:
+            from .facades.elasticity import ElasticityDataList
+            return ElasticityDataList(self.elasticity_tracker_plugin, cell)
+        return None
+
+    getElasticityDataList = get_elasticity_data_list
 
     def get_focal_point_plasticity_neighbor_list(self, cell):
         lst = self.get_focal_point_plasticity_data_list(cell)
@@ -698,14 +716,21 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
 
     def set_focal_point_plasticity_parameters(self, cell, n_cell=None, lambda_distance=None,
                                               target_distance=None, max_distance=None):
-        p = self.focal_point_plasticity_plugin
-        if not p:
-            raise AttributeError("FocalPointPlasticity plugin is not loaded")
-        if n_cell is None:
-            raise NotImplementedError("set_focal_point_plasticity_parameters without n_cell (every link of a cell) "
-                                      "is not supported yet")
-        lam = p.getPlasticityParametersLambdaDistance(cell, n_cell) if lambda_distance is None else lambda_distance
-        p.setFocalPointPlasticityParameters(cell, n_cell, lam, target_distance or 0.0, max_distance or 0.0)
+        """CompuCell3D 4.8's method: parameters given as None stay unchanged; no plugin: nothing.
+
+        With ``n_cell`` the link (cell, n_cell) gets them.  Without it CompuCell3D iterates
+        ``get_fpp_linked_cells(cell)``, which are the linked *cells*, and calls the link setters
+        on them: with any link and any parameter given that is an AttributeError there (a
+        CellG has no ``setTargetDistance``), and so it is here; a cell without links is a no-op.
+        """
+        if not self.focal_point_plasticity_plugin:
+            return
+        targets = self.get_fpp_linked_cells(cell) if n_cell is None else [self.get_fpp_link_by_cells(cell, n_cell)]
+        for link in targets:
+            for setter, value in (("setLambdaDistance", lambda_distance), ("setTargetDistance", target_distance),
+                                  ("setMaxDistance", max_distance)):
+                if value is not None:
+                    getattr(link, setter)(value)
 
     # ------------------------------------------------------------------ XML and steering
     def get_xml_element(self, tag: str):
@@ -832,13 +857,12 @@ _NOT_SUPPORTED = {
     "merge_cells": "merge_cells",
     "cell_velocity": "cell velocities",
     "get_energy_calculations": "energy calculation records",
-    "get_elasticity_data_list": "the ElasticityTracker plugin",
     "get_plasticity_data_list": "the PlasticityTracker plugin",
     "get_pixel_neighbors_based_on_neighbor_order": "pixel neighbour queries",
     "getPixelNeighborsBasedOnNeighborOrder": "pixel neighbour queries",
     "get_copy_of_cell_boundary_pixels": "boundary pixel copies",
     "getCopyOfCellBoundaryPixels": "boundary pixel copies",
-    "getElasticityDataList": "the ElasticityTracker plugin", "getPlasticityDataList": "the PlasticityTracker plugin",
+    "getPlasticityDataList": "the PlasticityTracker plugin",
     "hex2Cartesian": "hexagonal lattices", "cartesian2Hex": "hexagonal lattices",
     "hex2CartesianPython": "hexagonal lattices", "hex_2_cartesian_python": "hexagonal lattices",
     "copy_cell_attribute_field_values_to": "extra visualisation fields",

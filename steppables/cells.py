@@ -22,6 +22,8 @@ Medium is not a cell: the field returns ``None`` for it, as CompuCell3D does.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from cpm.cells import (ALIVE, BIAS_VEC_X, BIAS_VEC_Y, BIAS_VEC_Z, CLUSTER, CONN_ON, FLUCT, LAMBDA_MOTILITY,
@@ -29,12 +31,12 @@ from cpm.cells import (ALIVE, BIAS_VEC_X, BIAS_VEC_Y, BIAS_VEC_Z, CLUSTER, CONN_
                        TARGET_SURFACE, TARGET_VOLUME, TYPE, VOLUME, XCM, YCM, ZCM)
 
 READ_ONLY = ("id", "clusterId", "volume", "surface", "xCM", "yCM", "zCM", "xCOM", "yCOM", "zCOM",
-             "iXX", "iYY", "iZZ", "iXY", "iXZ", "iYZ")
+             "iXX", "iYY", "iZZ", "iXY", "iXZ", "iYZ", "ecc", "lX", "lY", "lZ")
 WRITABLE = ("type", "targetVolume", "lambdaVolume", "targetSurface", "lambdaSurface",
             "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl", "connectivityOn",
             "lambdaMotility", "biasVecX", "biasVecY", "biasVecZ")
 # CompuCell3D CellG members this engine does not provide (yet)
-NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "lX", "lY", "lZ", "ecc", "targetClusterSurface",
+NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "targetClusterSurface",
                 "lambdaClusterSurface", "clusterSurface", "subtype", "pyAttrib", "maboss")
 
 
@@ -170,6 +172,18 @@ class CellG:
     iXZ = property(_inertia(4), _read_only("iXZ"))
     iYZ = property(_inertia(5), _read_only("iYZ"))
     del _inertia
+
+    def _orientation(k):
+        def getter(self):
+            return self._inv.orientation(self._id)[k]
+        return getter
+
+    # MomentOfInertia's 2D orientation (eccentricity, orientation vector); 0 in 3D or without the plugin
+    ecc = property(_orientation(0), _read_only("ecc"))
+    lX = property(_orientation(1), _read_only("lX"))
+    lY = property(_orientation(2), _read_only("lY"))
+    lZ = property(_orientation(3), _read_only("lZ"))
+    del _orientation
 
     # ---------------------------------------------------------------- writable parameters
     def _get_type(self):
@@ -361,6 +375,34 @@ class CellInventory:
             return tensor(sim.cells.ci, cell_id)
         V = int(np.count_nonzero(sim.lattice.field == cell_id))
         return tensor_from_sums(V, *recompute_sums(sim.lattice.field, sim.lattice.dims, cell_id))
+
+    def orientation(self, cell_id):
+        """(ecc, lX, lY, lZ) as CompuCell3D's MomentOfInertia plugin keeps them (float32 members,
+        set after every copy from the current tensor): only on a 2D lattice (the flat axis
+        chosen as it does: x = 1, else y = 1, else z = 1), from the plane's components i11, i22,
+        i12: λmin/λmax = ½(i11 + i22) ∓ ½√((i11 − i22)² + 4·i12²), ecc = √(1 − λmin/λmax) (1 when
+        |λmin/λmax| > 1), the vector (i12, λmax − i11) on the plane's two axes.  All 0 in 3D,
+        without the plugin, or for a cell with no pixels."""
+        from .plugins import is_loaded
+        sim = self.sim
+        if int(sim.cells.ci[cell_id, VOLUME]) <= 0 or not is_loaded(sim, "MomentOfInertia"):
+            return 0.0, 0.0, 0.0, 0.0
+        nx, ny, nz = sim.lattice.dims
+        axes = (1, 2) if nx == 1 else (0, 2) if ny == 1 else (0, 1) if nz == 1 else None
+        if axes is None:
+            return 0.0, 0.0, 0.0, 0.0
+        t = self.inertia(cell_id)
+        diag = (t[0], t[1], t[2])
+        off = {(0, 1): t[3], (0, 2): t[4], (1, 2): t[5]}[axes]
+        i11, i22, i12 = diag[axes[0]], diag[axes[1]], off
+        rad = 0.5 * math.sqrt((i11 - i22) ** 2 + 4.0 * i12 * i12)
+        lmin, lmax = 0.5 * (i11 + i22) - rad, 0.5 * (i11 + i22) + rad
+        ratio = lmin / lmax if lmax != 0.0 else (math.nan if lmin == 0.0 else math.copysign(math.inf, lmin))
+        ecc = 1.0 if abs(ratio) > 1.0 else math.sqrt(1.0 - ratio) if ratio <= 1.0 else math.nan
+        f32 = lambda v: float(np.float32(v))                    # noqa: E731  (CellG's float members)
+        vec = [0.0, 0.0, 0.0]
+        vec[axes[0]], vec[axes[1]] = f32(i12), f32(lmax - i11)
+        return (f32(ecc), *vec)
 
 
 def cell_id_of(value, what="cell") -> int:

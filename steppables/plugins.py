@@ -219,8 +219,13 @@ class MomentOfInertiaPlugin(_LatticePlugin):
     name = "MomentOfInertia"
 
     def getSemiaxes(self, cell):
-        raise NotImplementedError("MomentOfInertiaPlugin.getSemiaxes is not supported yet "
-                                  "(cell.iXX ... cell.iYZ are)")
+        """CompuCell3D's semi-axes of the cell's ellipse/ellipsoid (cpm.energy.length_constraint.semiaxes):
+        2D (minor, 0, major), 3D the three sorted ascending."""
+        from cpm.energy.length_constraint import semiaxes
+        cid = cell_id_of(cell, "getSemiaxes")
+        if cid == 0:
+            raise ValueError("getSemiaxes: Medium has no semi-axes")
+        return list(semiaxes(self._sim, cid))
 
 
 class PolarizationVectorPlugin:

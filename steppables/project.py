@@ -99,9 +99,12 @@ def exec_project(cc3d_path):
     path = os.path.abspath(os.fspath(cc3d_path))
     if not os.path.exists(path):
         raise FileNotFoundError(f"project file not found: {path}")
-    path = rendered_project(path)            # a ParameterScan template: a rendered copy (first parameter set)
-    project = load_project(path)
+    rendered = rendered_project(path)        # a ParameterScan template: a rendered copy (first parameter set)
     pg = setup.persistent_globals
+    if rendered != path:
+        pg.parameter_scan_iteration = 0      # the scan's first (and here only) iteration
+    path = rendered
+    project = load_project(path)
     pg.simulation_file_name = path
     script = project.python_script
     if script is None:

@@ -93,9 +93,9 @@ def test_dict_new_attributes_identity_and_fetch():
         with pytest.raises(AttributeError, match="speed"):
             c.speed = 2                                           # no new attributes: use cell.dict
         assert s.fetch_cell_by_id(10 ** 6) is None and s.fetch_cell_by_id(0) is None
-        with pytest.raises(NotImplementedError, match="ecc"):
-            c.ecc
-        assert not hasattr(c, "ecc")
+        with pytest.raises(NotImplementedError, match="xCOMPrev"):
+            c.xCOMPrev
+        assert not hasattr(c, "xCOMPrev")
     in_start(body)
 
 
