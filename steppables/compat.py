@@ -19,6 +19,7 @@ CompuCell3D installation.  :func:`aliases` installs:
 ``cc3d.core.CoreSpecsRegistry``   its registry and ``self.specs`` accessor
 ``cc3d.core.enums``               field-type constants
 ``cc3d.core.SteeringParam``       :mod:`steppables.steering_param` (``SteeringParam``, headless)
+``cc3d.core.Validation``          package: ``PDESuiteTest``, ``sanity_checkers`` (:mod:`steppables.validation`)
 ``cc3d.cpp``                      package
 ``cc3d.cpp.CompuCell``            :mod:`steppables.compucell`
 ``cc3d.cpp.PlayerPython``         :mod:`steppables.player_python` (Player settings: no-ops, said once)
@@ -59,7 +60,7 @@ def _package(name, doc):
 def build_modules() -> dict:
     from cc3dml import xmlutils as _xu
     from . import base, caller, compucell, compucellsetup, corespecs, iterators, player_python, project, pysteppables
-    from . import steering_param, xmlsteer
+    from . import steering_param, validation, xmlsteer
 
     cc3d = _package("cc3d", "cpm's CompuCell3D compatibility layer (installed only while a project runs)")
     cc3d.__version__ = CC3D_VERSION
@@ -85,6 +86,15 @@ def build_modules() -> dict:
     for n in ("CoreSpecsRegistry", "XML2ObjConverterAdapter", "CoreSpecsAccessor"):
         setattr(specs_registry, n, getattr(corespecs, n))
 
+    validation_pkg = _package("cc3d.core.Validation", "cpm: the PDE solver test suite (steppables.validation)")
+    suite = types.ModuleType("cc3d.core.Validation.PDESuiteTest", "cpm: PDESuiteTestSteppable (headless)")
+    for n in ("PDESuiteTestSteppable", "analytic_lambda_factory_0", "analytic_lambda_factory_1",
+              "lambda_analytic_factory_2"):
+        setattr(suite, n, getattr(validation, n))
+    checkers = types.ModuleType("cc3d.core.Validation.sanity_checkers", "cpm: identifier checks")
+    checkers.validate_cc3d_entity_identifier = validation.validate_cc3d_entity_identifier
+    validation_pkg.PDESuiteTest, validation_pkg.sanity_checkers = suite, checkers
+
     mods = {
         "cc3d": cc3d,
         "cc3d.CompuCellSetup": compucellsetup,
@@ -100,6 +110,9 @@ def build_modules() -> dict:
         "cc3d.core.PyCoreSpecs": corespecs,
         "cc3d.core.CoreSpecsRegistry": specs_registry,
         "cc3d.core.SteeringParam": steering_param,
+        "cc3d.core.Validation": validation_pkg,
+        "cc3d.core.Validation.PDESuiteTest": suite,
+        "cc3d.core.Validation.sanity_checkers": checkers,
         "cc3d.cpp": cpp,
         "cc3d.cpp.CompuCell": compucell,
         "cc3d.cpp.PlayerPython": player_python,
