@@ -160,6 +160,7 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
             for type_id, type_name in id_to_name.items():
                 self.typename_to_attribute(type_name, type_id)
         self.fetch_loaded_plugins()
+        self.fetch_loaded_steppables()
         self.shared_steppable_vars = _setup.persistent_globals.shared_steppable_vars
 
     def typename_to_attribute(self, cell_type_name: str, type_id: int) -> None:
@@ -182,7 +183,17 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
                 setattr(self, a, obj)
 
     def fetch_loaded_steppables(self) -> None:
-        pass
+        """CompuCell3D's steppable_init_dict: a loaded C++ steppable with a Python object (a
+        STEPPABLE descriptor with ``attributes`` and a ``facade``) as its attributes."""
+        from cpm.model import plugins as descriptors_
+        for d in descriptors_.descriptors():
+            if d.kind != descriptors_.STEPPABLE or not d.attributes or not d.facade:
+                continue
+            solver = next((s for s in self._session.sim.solvers if getattr(s, "name", None) == d.name), None)
+            if solver is not None:
+                obj = descriptors_.resolve(d.facade)(self._session, solver)
+                for a in d.attributes:
+                    setattr(self, a, obj)
 
     def init(self, _simulator):
         pass
@@ -847,13 +858,9 @@ _NOT_SUPPORTED = {
     "track_cell_level_scalar_attribute": "attribute tracking fields",
     "track_cell_level_vector_attribute": "attribute tracking fields",
     "histogram_scalar_attribute": "attribute histograms",
-    "get_field_secretor": "chemical fields (secretion)", "getFieldSecretor": "chemical fields (secretion)",
-    "build_wall": "build_wall", "buildWall": "build_wall", "destroy_wall": "destroy_wall",
-    "destroyWall": "destroy_wall",
     "resize_and_shift_lattice": "resizing the lattice", "resizeAndShiftLattice": "resizing the lattice",
     "change_number_of_work_nodes": "parallel work nodes",
     "changeNumberOfWorkNodes": "parallel work nodes",
-    "move_cell": "move_cell", "moveCell": "move_cell",
     "merge_cells": "merge_cells",
     "cell_velocity": "cell velocities",
     "get_energy_calculations": "energy calculation records",
@@ -889,6 +896,17 @@ for _m, _feat in _NOT_SUPPORTED.items():
     setattr(SteppableBasePy, _m, _unsupported(_m, _feat))
 del _m, _feat
 
+# whole-region edits of the cell field (steppables/lattice_edit.py)
+from .lattice_edit import METHODS as _EDITS  # noqa: E402
+for _m, _f in _EDITS.items():
+    setattr(SteppableBasePy, _m, _f)
+del _m, _f
+
+# the Secretion plugin's FieldSecretor (steppables/field_secretor.py)
+from .field_secretor import get_field_secretor as _gfs  # noqa: E402
+SteppableBasePy.get_field_secretor = SteppableBasePy.getFieldSecretor = _gfs
+del _gfs
+
 # extra visualisation fields (steppables/extra_fields.py)
 from .extra_fields import ExtraFieldMethods  # noqa: E402
 for _m, _f in vars(ExtraFieldMethods).items():
@@ -904,7 +922,7 @@ class RunBeforeMCSSteppableBasePy(SteppableBasePy):
 
 
 class SecretionBasePy(SteppableBasePy):
-    """Runs before each MCS (``self.field`` works; the field secretor, get_field_secretor, is not supported yet)."""
+    """Runs before each MCS (``self.field`` and ``self.get_field_secretor`` work)."""
 
     def __init__(self, frequency=1):
         SteppableBasePy.__init__(self, frequency)
