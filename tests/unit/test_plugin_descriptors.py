@@ -41,7 +41,8 @@ def test_term_module_builds_a_term_of_this_name(d: Plugin):
     classes = [v for v in vars(mod).values()
                if isinstance(v, type) and issubclass(v, Term) and v.__module__ == mod.__name__ and v.name == d.name]
     assert classes, f"{d.term} defines no Term subclass named {d.name!r}"
-    assert getattr(mod, "GENERIC_SLOTS", ()), f"{d.term} declares no generic-kernel slot"
+    # GENERIC_SLOTS = () declares a term that runs on its specialised kernel only (docs/engine-internals.md)
+    assert hasattr(mod, "GENERIC_SLOTS"), f"{d.term} declares no GENERIC_SLOTS (a tuple, empty for none)"
 
 
 @pytest.mark.parametrize("d", [d for d in ALL if d.facade], ids=[d.name for d in ALL if d.facade])
