@@ -25,6 +25,7 @@ FLUCT_FUNCTIONS = ("Min", "Max", "ArithmeticAverage")
 ACCEPTANCE_FUNCTIONS = ("Boltzmann", "FirstOrderExpansion")
 RNG_NAMES = ("MersenneTwister", "Legacy")
 ALGORITHMS = ("Fast", "List", "BoundaryWalker")
+ACCEPTANCE_VARIABLES = ("T", "DeltaE")      # CustomAcceptanceFunction's run-time variables, in order
 
 
 def parse_dimensions(el, ctx: ParseContext) -> Optional[tuple[int, int, int]]:
@@ -51,6 +52,42 @@ def parse_dimensions(el, ctx: ParseContext) -> Optional[tuple[int, int, int]]:
             continue
         vals.append(v)
     return tuple(vals) if ok else None  # type: ignore[return-value]
+
+
+def parse_custom_acceptance(el, ctx: ParseContext):
+    """<CustomAcceptanceFunction><Expression>exp(-DeltaE/T)</Expression> [<Variable Name Value/>]:
+    CompuCell3D's ExpressionEvaluatorDepot over T (the attempt's temperature) and DeltaE."""
+    from cpm.model.expr import LawError, compile_law
+    from cpm.model.spec import CustomAcceptanceSpec
+    ctx.check_children(el, ("Expression", "Variable", "BuiltinVariable"), "<CustomAcceptanceFunction>")
+    for b in ctx.children(el, "BuiltinVariable"):
+        ctx.not_implemented(b, "CustomAcceptanceFunction BuiltinVariable",
+                            "<BuiltinVariable> (an alias of T or DeltaE) is not supported yet",
+                            "write T and DeltaE in the expression")
+    variables: dict[str, float] = {}
+    for v in ctx.children(el, "Variable"):
+        name = ctx.attr(v, "Name")
+        val = ctx.float_attr(v, "Value")
+        if name is None or val is None:
+            continue
+        if name in ACCEPTANCE_VARIABLES:
+            ctx.error(v, f'<Variable Name="{name}"> redefines a built-in variable',
+                      "T and DeltaE are set for every copy attempt; choose another name")
+            continue
+        variables[name] = val
+    expr_el = ctx.first(el, "Expression")
+    if expr_el is None:
+        ctx.error(el, "<CustomAcceptanceFunction> needs an <Expression>",
+                  "e.g. <Expression>exp(-DeltaE/T)</Expression>")
+        return None
+    text = ctx.text(expr_el).strip()
+    try:
+        compile_law(text, variables, builtins=ACCEPTANCE_VARIABLES, where="CustomAcceptanceFunction",
+                    example="exp(-DeltaE/T)")
+    except LawError as err:
+        ctx.error(expr_el, f"CustomAcceptanceFunction: {err.message}", err.hint)
+        return None
+    return CustomAcceptanceSpec(expression=text, variables=variables)
 
 
 def parse_potts(el, ctx: ParseContext) -> Optional[PottsSpec]:
@@ -200,7 +237,7 @@ def parse_potts(el, ctx: ParseContext) -> Optional[PottsSpec]:
             ctx.warn(e, f"unknown AcceptanceFunctionName '{name}': CompuCell3D uses the default (Boltzmann)",
                      did_you_mean(name, ACCEPTANCE_FUNCTIONS))
     if (e := first("CustomAcceptanceFunction")) is not None:
-        ctx.not_implemented(e, "CustomAcceptanceFunction")
+        spec.custom_acceptance = parse_custom_acceptance(e, ctx)
 
     # algorithm and lattice -----------------------------------------------------------
     if (e := first("MetropolisAlgorithm")) is not None:

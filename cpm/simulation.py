@@ -102,11 +102,15 @@ class Simulation:
         self._add_bias_steppers()
 
         # ---- terms, in registration (XML) order
+        self.shared_fields: dict[str, np.ndarray] = {}   # arrays a plugin creates for Python (self.field.NAME)
         self.terms = []
         for p in model.plugins:
             term = make_term(p, self)
             if term is not None:
                 self.terms.append(term)
+        from cpm.energy.custom_acceptance import custom_acceptance_term
+        if (acc_term := custom_acceptance_term(potts)) is not None:
+            self.terms.append(acc_term)          # <Potts><CustomAcceptanceFunction>: the kernel's acceptance
         self._build_kernels()
         # terms with per-MCS work (e.g. FPP records the MCS of link creation)
         self._before_sweep = [t for t in self.terms if "before_sweep" in t.hooks]
@@ -118,14 +122,17 @@ class Simulation:
 
     # ------------------------------------------------------------------ setup
     def _add_bias_steppers(self):
-        """BiasVectorSteppable (declared, or loaded by ImplicitMotility) joins the C++ steppables
-        run after each sweep, in CompuCell3D's ClassRegistry order: XML steppables in XML order,
-        the one ImplicitMotility loads after them."""
+        """BiasVectorSteppable (declared, or loaded by ImplicitMotility) and BoxWatcher
+        (cpm/box_watcher.py) join the C++ steppables run after each sweep, in CompuCell3D's
+        ClassRegistry order: XML steppables in XML order, the one ImplicitMotility loads after them."""
         from cpm.bias_vector import BiasVectorSteppable, steppable_specs
+        from cpm.box_watcher import box_watchers
         specs = steppable_specs(self.model)
-        if not specs:
+        made = box_watchers(self)
+        self.box_watcher = next(iter(made.values()), None)
+        if not specs and not made:
             return
-        made = {id(s): BiasVectorSteppable(s, self) for s in specs}
+        made.update({id(s): BiasVectorSteppable(s, self) for s in specs})
         by_spec = {id(getattr(s, "spec", None)): s for s in self.solvers}
         ordered = []
         for spec in self.model.steppables:

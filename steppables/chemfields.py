@@ -54,6 +54,9 @@ class FieldFetcher:
         fields = session.sim.fields
         if item in fields:
             return field_view(fields, item)
+        shared = session.sim.shared_fields          # created by a plugin (VectorFieldPolarization)
+        if item in shared:
+            return shared[item]
         from .extra_fields import lookup
         extra = lookup(item)                   # create_scalar_field_py & co.
         if extra is not None:

@@ -14,19 +14,16 @@ from __future__ import annotations
 NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     # used by the protocell model: parsers to come
     # the rest of CompuCell3D
-    "BoundaryMonitor": "BoundaryMonitor",
     "CellBoundaryTracker": "CellBoundaryTracker",
     "CellTypeMonitor": "CellTypeMonitor",
     "ChemotaxisDicty": "ChemotaxisDicty",
     "ClusterSurface": "ClusterSurface",
     "ClusterSurfaceTracker": "ClusterSurfaceTracker",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
-    "ContactOrientation": "ContactOrientation",
     "Curvature": "Curvature",
     "CurvatureCalculator": "CurvatureCalculator",
     "Mitosis": "Mitosis",
     "MitosisSimple": "MitosisSimple",
-    "OrientedGrowth": "OrientedGrowth",
     "OrientedGrowth2": "OrientedGrowth2",
     "PDESolverCaller": "PDESolverCaller",
     "Plasticity": "Plasticity",
@@ -34,12 +31,10 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "PlasticityTracker": "PlasticityTracker",
     "Polarization23": "Polarization23",
     "SecretionLocalFlex": "SecretionLocalFlex",
-    "VectorFieldPolarization": "VectorFieldPolarization",
 }
 
 NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "AdvectionDiffusionSolverFE": "AdvectionDiffusionSolverFE",
-    "BoxWatcher": "BoxWatcher",
     "CGALMeshDumper": "CGALMeshDumper",
     "CleaverMeshDumper": "CleaverMeshDumper",
     "DictyChemotaxisSteppable": "DictyChemotaxisSteppable",

@@ -26,6 +26,8 @@ def grid_params(ctx, region):
     t = ctx.first(region, "Types")
     if t is None:
         ctx.error(region, f"<Region> needs <Types>", "list cell type names, e.g. <Types>A,B</Types>")
+    elif not ctx.text(t).strip():
+        types = ()      # CompuCell3D's initCellType (Uniform and Blob): no names -> type 1, no draw
     else:
         types = ctx.type_list(t, ctx.text(t))
     return gap, width, types

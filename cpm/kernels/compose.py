@@ -74,6 +74,8 @@ class TermKernel:
                 new FPP link records (``before_sweep`` runs once per call, in Python)
     trackers    trackers the term reads: "surface", "com", "inertia"
     total       plain-numpy ``f(sim) -> float`` total energy (tests: ΔE = E_after − E_before)
+    acceptance  optional njit ``f(dE, T, P) -> float``: the acceptance probability replacing
+                CompuCell3D's (CustomAcceptanceFunction; at most one term has it)
     """
     name: str
     module: str
@@ -88,10 +90,12 @@ class TermKernel:
     owner: Any = None            # the Python-side term object (for refresh / plugin API)
     in_sum: bool = True          # False for pure constraints: no ΔE column of their own
     source: bool = False         # delta takes the source pixel after z
+    acceptance: Optional[str] = None
 
     @property
     def key(self) -> str:
-        return f"{self.module}.{self.delta}|{self.after}|{self.constraint}|{self.gate}|{self.source}"
+        acc = f"|{self.acceptance}" if self.acceptance else ""
+        return f"{self.module}.{self.delta}|{self.after}|{self.constraint}|{self.gate}|{self.source}{acc}"
 
 
 @dataclass(frozen=True)
@@ -251,6 +255,8 @@ def _imports(terms, prefix: str) -> list[str]:
             names.append(f"{t.constraint} as {prefix}{i}_constraint")
         if t.on_mcs:
             names.append(f"{t.on_mcs} as {prefix}{i}_on_mcs")
+        if getattr(t, "acceptance", None):
+            names.append(f"{t.acceptance} as {prefix}{i}_accept")
         if names:
             lines.append(f"from {t.module} import {', '.join(names)}")
     return lines
@@ -325,11 +331,14 @@ def _set_pixel_lines(trackers, sampler: str, after_lines: list[str]) -> list[str
     return b
 
 
-def _template_and_jit(sample_tp, rng: str) -> list[str]:
+def _template_and_jit(sample_tp, rng: str, overrides=()) -> list[str]:
+    """The template, then ``overrides`` (template functions redefined for this kernel), then the
+    jit wrapping of every function by name (so an override is what the others call)."""
     lines = _detach_source(sample_tp)
     lines.append("# ---- hand-written Metropolis template (cpm/kernels/metropolis.py) ----")
     lines.append(inspect.getsource(metropolis))
     lines.append("")
+    lines += list(overrides)
     lines.append(f"_jit = numba.njit({JIT_OPTIONS})")
     lines.append(f"_inl = numba.njit({JIT_OPTIONS}, inline='always')")
     # The template's helpers are IR-inlined into the entry points (CPM_INLINE_TEMPLATE=0: not), in the
@@ -386,8 +395,26 @@ def generate_source(terms: list[TermKernel], trackers: frozenset, sampler: str, 
     after = [f"    term{i}_after(idx, x, y, z, new, old, {state_view(t.module)}, TP[{i}])"
              for i, t in enumerate(terms) if t.after]
     lines += _set_pixel_lines(trackers, sampler, after) + [""]
-    lines += _template_and_jit(tuple(t.params for t in terms), rng)
+    lines += _template_and_jit(tuple(t.params for t in terms), rng, _acceptance_override(terms))
     return "\n".join(lines) + "\n"
+
+
+def _acceptance_override(terms) -> list[str]:
+    """``evaluate_at`` with a term's acceptance function instead of the template's ``acceptance``
+    (CustomAcceptanceFunction): the same ΔE and temperature, the term's probability."""
+    own = [i for i, t in enumerate(terms) if t.acceptance]
+    if not own:
+        return []
+    if len(own) > 1:
+        raise ValueError("more than one term declares an acceptance function: "
+                         + ", ".join(terms[i].name for i in own))
+    i = own[0]
+    return ["# ---- this kernel's acceptance function (a term's; cpm/kernels/compose.py) ----",
+            "def evaluate_at(tgt, x, y, z, src, new, old, S, TP, A, out):",
+            "    dE = delta_energy(tgt, x, y, z, src, new, old, S, TP, out)",
+            "    T = effective_temperature(new, old, S[CI], S[CF], A)",
+            f"    return dE, T, term{i}_accept(dE, T, TP[{i}])",
+            ""]
 
 
 def generate_generic_source(sampler: str, rng: str) -> str:

@@ -54,6 +54,15 @@ class PottsSpec:
     debug_output_frequency: int = 0
     source: Source = field(default_factory=Source)
     lattice_type: str = "Square"               # LatticeType (only Square is implemented)
+    # <CustomAcceptanceFunction>: the acceptance probability as a muParser expression in T and
+    # DeltaE replacing Boltzmann's (cpm/energy/custom_acceptance.py); None: AcceptanceFunctionName's
+    custom_acceptance: Optional["CustomAcceptanceSpec"] = None
+
+
+@dataclass
+class CustomAcceptanceSpec:
+    expression: str                            # muParser text over T, DeltaE and the variables
+    variables: dict[str, float] = field(default_factory=dict)   # <Variable Name Value/> constants
 
 
 @dataclass
