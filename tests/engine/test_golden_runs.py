@@ -75,7 +75,11 @@ def test_fixed_seed_measure_is_unchanged(version, tmp_path):
     out = _cpm("measure", "hand-crafted-right", "--runs", "2", "--cycles", "2", "--zone", "200", "--seed", "3",
                "--jobs", "1", "--json", "-q", "--cc3d-version", version, cwd=tmp_path)
     d = json.loads(out)
-    assert (d["D_um"], d["sigma_circular_deg"], d["vectors"]) == MEASURE[version]
+    D, sigma, vectors = MEASURE[version]
+    assert (d["D_um"], d["vectors"]) == (D, vectors)          # the runs, bit for bit
+    # sigma is numpy's cos/sin of these same vectors: its last bits follow the CPU's SIMD code
+    # path (16.132000558385382 on one machine, ...354 on another, same vectors, same numpy)
+    assert d["sigma_circular_deg"] == pytest.approx(sigma, rel=1e-13)
 
 
 def test_fixed_seed_evolution_is_unchanged(tmp_path):
