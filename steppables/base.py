@@ -865,8 +865,6 @@ _NOT_SUPPORTED = {
     "cell_velocity": "cell velocities",
     "get_energy_calculations": "energy calculation records",
     "get_plasticity_data_list": "the PlasticityTracker plugin",
-    "get_pixel_neighbors_based_on_neighbor_order": "pixel neighbour queries",
-    "getPixelNeighborsBasedOnNeighborOrder": "pixel neighbour queries",
     "get_copy_of_cell_boundary_pixels": "boundary pixel copies",
     "getCopyOfCellBoundaryPixels": "boundary pixel copies",
     "getPlasticityDataList": "the PlasticityTracker plugin",
@@ -913,6 +911,11 @@ for _m, _f in vars(ExtraFieldMethods).items():
     if _m.startswith("create"):
         setattr(SteppableBasePy, _m, _f)
 del _m, _f
+
+# a pixel's neighbours up to a neighbour order (steppables/pixel_neighbors.py)
+from .pixel_neighbors import get_pixel_neighbors_based_on_neighbor_order as _gpn  # noqa: E402
+SteppableBasePy.get_pixel_neighbors_based_on_neighbor_order = SteppableBasePy.getPixelNeighborsBasedOnNeighborOrder = _gpn
+del _gpn
 
 
 class RunBeforeMCSSteppableBasePy(SteppableBasePy):

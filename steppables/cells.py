@@ -36,8 +36,7 @@ WRITABLE = ("type", "targetVolume", "lambdaVolume", "targetSurface", "lambdaSurf
             "lambdaVecX", "lambdaVecY", "lambdaVecZ", "fluctAmpl", "connectivityOn",
             "lambdaMotility", "biasVecX", "biasVecY", "biasVecZ")
 # CompuCell3D CellG members this engine does not provide (yet)
-NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "targetClusterSurface",
-                "lambdaClusterSurface", "clusterSurface", "subtype", "pyAttrib", "maboss")
+NOT_PROVIDED = ("xCOMPrev", "yCOMPrev", "zCOMPrev", "subtype", "pyAttrib", "maboss")
 
 
 class NotSupportedYet(NotImplementedError, AttributeError):
@@ -231,6 +230,46 @@ class CellG:
         self._inv.sim.cells.ci[self._id, CONN_ON] = 1 if value else 0
 
     connectivityOn = property(_get_conn, _set_conn, doc="ConnectivityGlobal per-cell switch")
+
+    # ClusterSurface(Tracker)'s members: the term's arrays (steppables/facades/cluster_surface.py);
+    # without the plugin they exist as in CompuCell3D (0 until written), kept on the inventory
+    def _cluster_member(name, arr, f32):
+        def getter(self):
+            from .facades.cluster_surface import owner_term
+            t = owner_term(self._inv.sim)
+            if t is None:
+                return float(self._inv.__dict__.setdefault("_cluster_members", {}).get((self._id, name), 0.0))
+            return float(getattr(t, arr)[self._id])
+
+        def setter(self, value):
+            from .facades.cluster_surface import owner_term
+            v = _real(value, name)
+            t = owner_term(self._inv.sim)
+            if t is None:
+                self._inv.__dict__.setdefault("_cluster_members", {})[(self._id, name)] = (
+                    float(np.float32(v)) if f32 else v)
+            else:
+                getattr(t, arr)[self._id] = v
+        return property(getter, setter, doc=f"cell.{name} ({'float32' if f32 else 'double'}, writable)")
+
+    clusterSurface = _cluster_member("clusterSurface", "cs", False)
+    targetClusterSurface = _cluster_member("targetClusterSurface", "tcs", True)
+    lambdaClusterSurface = _cluster_member("lambdaClusterSurface", "lcs", True)
+    del _cluster_member
+
+    # CompuCell3D's derived properties (CellG::getPressure ...: float results of its mixed arithmetic)
+    @property
+    def pressure(self):
+        v = np.float32(np.int64(self.volume)) - np.float32(self.targetVolume)     # long - float: float
+        return float(np.float32(2.0 * self.lambdaVolume * float(v)))
+
+    @property
+    def surfaceTension(self):
+        return float(np.float32(2.0 * self.lambdaSurface * (self.surface - self.targetSurface)))
+
+    @property
+    def clusterSurfaceTension(self):
+        return float(np.float32(2.0 * self.lambdaClusterSurface * (self.clusterSurface - self.targetClusterSurface)))
 
     # ---------------------------------------------------------------- Python-side data
     def _get_dict(self):

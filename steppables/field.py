@@ -121,7 +121,10 @@ class CellField:
         x, y, z = (_coord(k, a) for k, a in zip(key, "XYZ"))
         return self.get(x, y, z)
 
-    def get(self, x, y, z=0):
+    def get(self, x, y=None, z=0):
+        """The cell at (x, y, z), or at a Point3D given alone (CompuCell3D's ``get(pt)``); None for Medium."""
+        if y is None:
+            x, y, z = int(x.x), int(x.y), int(x.z)
         sim = self._sim
         nx, ny, nz = sim.lattice.dims
         if not (0 <= x < nx and 0 <= y < ny and 0 <= z < nz):

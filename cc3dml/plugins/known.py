@@ -17,8 +17,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "CellBoundaryTracker": "CellBoundaryTracker",
     "CellTypeMonitor": "CellTypeMonitor",
     "ChemotaxisDicty": "ChemotaxisDicty",
-    "ClusterSurface": "ClusterSurface",
-    "ClusterSurfaceTracker": "ClusterSurfaceTracker",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
     "Curvature": "Curvature",
     "CurvatureCalculator": "CurvatureCalculator",
