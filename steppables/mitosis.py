@@ -28,8 +28,8 @@ Random numbers: a generator of the run's kind seeded with the run's seed, separa
 from the Metropolis stream (CompuCell3D's ``generateRandomNumberGenerator(seed)``); on
 the boundary sampler's fast generator the seed is derived so the streams differ.
 
-Not supported yet (NotImplementedError naming the method): the ``*_compartments``
-divisions of clusters (MitosisSteppableClustersBase).
+Clusters (compartmental cells, MitosisSteppableClustersBase ``divide_cluster_*``):
+steppables/cluster_mitosis.py.
 """
 from __future__ import annotations
 
@@ -143,22 +143,42 @@ class MitosisSteppable:
         self.childCell = self._create_child(child)
         return self.childCell is not None
 
-    # compartments (clusters): not supported yet
-    def _clusters_not_supported(self, name):
-        raise NotImplementedError(f"MitosisSteppable.{name}: division of compartmental cells (clusters) "
-                                  "is not supported yet")
+    # compartments (clusters): steppables/cluster_mitosis.py
+    def _cluster_pixels(self, cluster_id) -> np.ndarray:
+        from cpm.trackers.pixel import cell_pixels
+        sim = self._sim
+        ids = sim.cells.alive_ids()
+        ids = ids[sim.cells.ci[ids, 1] == int(cluster_id)] if len(ids) else ids
+        parts = [np.asarray(cell_pixels(sim, int(c)), dtype=np.int64).reshape(-1, 3) for c in ids]
+        xyz = np.concatenate(parts) if parts else np.zeros((0, 3), dtype=np.int64)
+        return xyz[np.lexsort((xyz[:, 2], xyz[:, 1], xyz[:, 0]))]
 
-    def doDirectionalMitosisRandomOrientationCompartments(self, cluster_id):
-        self._clusters_not_supported("doDirectionalMitosisRandomOrientationCompartments")
+    def getOrientationVectorsMitosisCompartments(self, cluster_id) -> OrientationVectors:
+        return self._orientation(self._unwrapped(self._cluster_pixels(cluster_id))[0])
 
-    def doDirectionalMitosisAlongMajorAxisCompartments(self, cluster_id):
-        self._clusters_not_supported("doDirectionalMitosisAlongMajorAxisCompartments")
+    def doDirectionalMitosisRandomOrientationCompartments(self, cluster_id) -> bool:
+        # CompuCell3D draws as for one cell, without the single-cell (1, 1, 1) special case
+        cos_t = -1.0 + self._ratio(self._rng) * 2.0
+        sin_t = np.sqrt(1.0 - cos_t * cos_t)
+        sin_p = -1.0 + self._ratio(self._rng) * 2.0
+        cos_p = np.sqrt(1.0 - sin_p * sin_p)
+        return self.doDirectionalMitosisOrientationVectorBasedCompartments(cluster_id, sin_t * cos_p,
+                                                                           sin_t * sin_p, cos_t)
 
-    def doDirectionalMitosisAlongMinorAxisCompartments(self, cluster_id):
-        self._clusters_not_supported("doDirectionalMitosisAlongMinorAxisCompartments")
+    def doDirectionalMitosisAlongMajorAxisCompartments(self, cluster_id) -> bool:
+        v = self.getOrientationVectorsMitosisCompartments(cluster_id).semiminorVec
+        return self.doDirectionalMitosisOrientationVectorBasedCompartments(cluster_id, *v)
 
-    def doDirectionalMitosisOrientationVectorBasedCompartments(self, cluster_id, nx, ny, nz):
-        self._clusters_not_supported("doDirectionalMitosisOrientationVectorBasedCompartments")
+    def doDirectionalMitosisAlongMinorAxisCompartments(self, cluster_id) -> bool:
+        v = self.getOrientationVectorsMitosisCompartments(cluster_id).semimajorVec
+        return self.doDirectionalMitosisOrientationVectorBasedCompartments(cluster_id, *v)
+
+    def doDirectionalMitosisOrientationVectorBasedCompartments(self, cluster_id, nx, ny, nz) -> bool:
+        from .cluster_mitosis import divide_cluster
+        if not isinstance(cluster_id, (int, np.integer)):
+            cluster_id = cluster_id.clusterId                   # CompuCell3D's overload taking a cell
+        with np.errstate(all="ignore"):
+            return divide_cluster(self, int(cluster_id), float(nx), float(ny), float(nz))
 
     # ------------------------------------------------------------------ internals
     def _pixels(self, cell) -> np.ndarray:
@@ -284,8 +304,41 @@ class MitosisSteppableBase(SteppableBasePy):
 
 
 class MitosisSteppableClustersBase(MitosisSteppableBase):
-    """Division of compartmental cells: not supported yet."""
+    """CompuCell3D's MitosisSteppableClustersBase: ``divide_cluster_*(cluster_id)`` then
+    ``update_attributes()``, whose default copies each parent compartment's type to the child
+    compartment of the same index (compartments listed by cell id in both clusters)."""
 
-    def __init__(self, frequency=1):
-        raise NotImplementedError("MitosisSteppableClustersBase: division of compartmental cells (clusters) "
-                                  "is not supported yet")
+    def clone_cluster_attributes(self, source_cell_cluster, target_cell_cluster, no_clone_key_dict_list=None):
+        for src, dst in zip(list(source_cell_cluster), list(target_cell_cluster)):
+            self.clone_attributes(source_cell=src, target_cell=dst, no_clone_key_dict_list=no_clone_key_dict_list or [])
+
+    cloneClusterAttributes = clone_cluster_attributes
+
+    def clone_parent_cluster_2_child_cluster(self):
+        self.clone_cluster_attributes(self.get_cluster_cells(self.parent_cell.clusterId),
+                                      self.get_cluster_cells(self.child_cell.clusterId), [])
+
+    cloneParentCluster2ChildCluster = clone_parent_cluster_2_child_cluster
+
+    def update_attributes(self):
+        parent = list(self.get_cluster_cells(self.mitosisSteppable.parentCell.clusterId))
+        child = list(self.get_cluster_cells(self.mitosisSteppable.childCell.clusterId))
+        for i in range(len(child)):
+            child[i].type = parent[i].type
+
+    def divide_cluster_random_orientation(self, cluster_id):
+        return self._divide("doDirectionalMitosisRandomOrientationCompartments", cluster_id)
+
+    def divide_cluster_orientation_vector_based(self, cluster_id, nx, ny, nz):
+        return self._divide("doDirectionalMitosisOrientationVectorBasedCompartments", cluster_id, nx, ny, nz)
+
+    def divide_cluster_along_major_axis(self, cluster_id):
+        return self._divide("doDirectionalMitosisAlongMajorAxisCompartments", cluster_id)
+
+    def divide_cluster_along_minor_axis(self, cluster_id):
+        return self._divide("doDirectionalMitosisAlongMinorAxisCompartments", cluster_id)
+
+    divideClusterRandomOrientation = divide_cluster_random_orientation
+    divideClusterOrientationVectorBased = divide_cluster_orientation_vector_based
+    divideClusterAlongMajorAxis = divide_cluster_along_major_axis
+    divideClusterAlongMinorAxis = divide_cluster_along_minor_axis
