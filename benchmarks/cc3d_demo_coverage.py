@@ -67,13 +67,29 @@ CC3D_ALSO_FAILS = {
         "a CompuCell3D 3.x script (environ['PYTHON_MODULE_PATH'], import CompuCellSetup, mainLoop)",
     "SteeringPanel/steering_panel_demo_serialize/steering_panel_demo_serialize.cc3d":
         "Python 2 print statements in its steppables (SyntaxError under CompuCell3D 4's Python 3)",
+    "PluginDemos/FocalPointPlasticityOscillator/FocalPointPlasticityOscillator.cc3d":
+        "set_focal_point_plasticity_parameters(cell, target_distance=...) without n_cell: CompuCell3D 4.8 loops "
+        "over get_fpp_linked_cells(cell), the linked cells, and calls link.setTargetDistance on each "
+        "(AttributeError: 'CellG' object has no attribute 'setTargetDistance' at MCS 0, cell 1 being linked)",
     "SteppableDemos/DiffusionSolverFE/DiffusionSolverFE_3D/DiffusionSolverFE_3D.cc3d":
         "its .cc3d names Simulation/DIffusionSolverFE_3D.xml, the file is DiffusionSolverFE_3D.xml: found only "
         "on a case-insensitive file system",
 }
 
 
+# CompuCell3D features that need a library outside cpm's dependencies and not on PyPI: (pattern in the run's
+# output, the module CompuCell3D imports for it and why it is not a dependency); reported as a third-party module
+THIRD_PARTY_FEATURES = [
+    (re.compile(r"add_maboss_to_cell|MaBoSSHelper|MaBoSS models"),
+     "cc3dext.MaBoSSCC3DPy (CompuCell3D's own compiled MaBoSS binding; not on PyPI, whose maboss/cmaboss are "
+     "other APIs)"),
+]
+
+
 def classify(out: str, project_dir: str = "") -> str:
+    for pattern, module in THIRD_PARTY_FEATURES:
+        if pattern.search(out):
+            return f"third-party module: {module}"
     m = NI.search(out)
     if m:
         return f"not implemented: {m.group(1)}"

@@ -103,7 +103,18 @@ class ClusterCellList:
         return len(self._ids)
 
 
-CompartmentList = ClusterCellList
+class CompartmentList:
+    """CompuCell3D's ``CompartmentList(compartments)``: iterates the compartments of one cluster as
+    handed out by ``ClusterList`` (a :class:`ClusterCellList` here)."""
+
+    def __init__(self, compartments):
+        self.inventory = compartments
+
+    def __iter__(self):
+        return iter(list(self.inventory))
+
+    def __len__(self):
+        return len(list(self.inventory))
 
 
 class ClusterList:
