@@ -224,12 +224,8 @@ class Simulation:
         if kind == "specialised":
             digest, src = compose.kernel_digest(self.term_kernels, self.trackers, self.sampler, self.rng_kind)
             warm.spawn(digest, compose.write_source(digest, src), self.sampler, *args)
-        elif kind == "generic":
-            from cpm.kernels import generic
-            digest, src = compose.generic_digest(self.sampler, self.rng_kind)
-            plan, _ = generic.pack_plan(self.term_kernels, self.trackers)
-            warm.spawn(digest, compose.write_source(digest, src), self.sampler, self.S,
-                       generic.pack(plan, self.TP), self.A, self.rng_state, self.term_out)
+        elif kind == "generic":          # every generic kernel, both samplers: a later exact run starts at once too
+            warm.spawn_warmup()
 
     @property
     def S(self):

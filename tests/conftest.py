@@ -36,7 +36,7 @@ def pytest_configure(config):
 
 def pytest_sessionstart(session):
     """A whole-suite run (no test paths given) on a kernel cache without the generic kernels:
-    compile them first, one process per kernel (``cpm warmup --queries --jobs 3``), so that the
+    compile them first, one process per kernel (``cpm warmup --queries --jobs 2``), so that the
     test processes (pytest-xdist workers, ``cpm run`` subprocesses) load them from the cache
     instead of each compiling them again.  Runs once, in the controller (xdist workers skip
     it); a narrower run compiles what it uses, as it goes."""

@@ -3,10 +3,11 @@
 The generic kernel (cpm/kernels/generic.py) serves every model whose terms it covers, so
 after a warm-up any new model starts simulating within seconds instead of compiling a kernel
 for its term set (10-60 s); that model's specialised kernel (full speed) is then compiled in
-the background and used from its next run on.  One generic module per sampler and random
-stream: boundary (xoshiro), exact with MersenneTwister (CompuCell3D >= 4.3), exact with
-Knuth's generator (Legacy / older versions).  Each takes about a minute of one core to
-compile; a second warm-up only loads them (under a second each).
+the background and used from its next run on.  One generic module per sampler: boundary
+(xoshiro), and exact, which serves both of CompuCell3D's exact streams (MersenneTwister,
+CompuCell3D >= 4.3, and Knuth's Legacy generator, older versions: compose.EXACT_STREAMS).
+Each takes one to two minutes of one core to compile; a second warm-up only loads them
+(under a second each).
 
 Run it on a fresh install, in CI before the tests, and after upgrading cpm or numba (or
 editing an energy term: the kernel cache key covers the term sources).
@@ -24,8 +25,8 @@ _MODEL = """<CompuCell3D>
 
 KERNELS = (  # (sampler, random stream, a CompuCell3D version with that stream, label)
     ("boundary", "fast", "4.8.0", "boundary sampler (xoshiro256**)"),
-    ("exact", "mt", "4.8.0", "exact sampler, MersenneTwister (CompuCell3D >= 4.3)"),
-    ("exact", "knuth", "4.2.4", "exact sampler, Knuth's generator (Legacy, CompuCell3D < 4.3)"),
+    ("exact", "mt", "4.8.0", "exact sampler (MersenneTwister, CompuCell3D >= 4.3, and Knuth's Legacy "
+                             "generator, older versions)"),
 )
 
 

@@ -235,6 +235,8 @@ def _header(rng: str) -> list[str]:
         "from cpm.kernels.jit import unmanaged",
         "from cpm.kernels.state import " + ", ".join(state.NAMES),
     ]
+    if rng == EXACT_STREAMS:
+        return lines + _both_exact_streams()
     mod, fint, fratio, fgeo = _RNG_FUNCS[rng]
     lines.append(f"from {mod} import {fint} as rng_integer, {fratio} as rng_ratio")
     if fgeo:
@@ -242,6 +244,33 @@ def _header(rng: str) -> list[str]:
     else:
         lines.append("def rng_geometric_lq(state, p, lq):\n    return 0")
     return lines
+
+
+# The generic exact kernel serves both exact streams (MersenneTwister: CompuCell3D >= 4.3; Knuth's
+# Legacy generator: older versions), so a fresh machine compiles two generic kernels, not three.
+# Its ``rng`` argument is the pair (MT state uint32[625], Knuth state int64[60]) with the unused one
+# empty (``generic.GenericKernels`` builds it from the model's own state array); each draw calls
+# the same cpm.rng function as the one-stream kernel, so the draws are the same numbers.
+EXACT_STREAMS = "mt|knuth"
+
+
+def generic_stream(sampler: str, rng: str) -> str:
+    """The random-stream kind of the generic kernel that serves (sampler, rng)."""
+    return EXACT_STREAMS if sampler == "exact" and rng in ("mt", "knuth") else rng
+
+
+def _both_exact_streams() -> list[str]:
+    return ["from cpm.rng import mt_integer, mt_ratio, knuth_integer, knuth_ratio",
+            "def rng_integer(state, a, b):",
+            "    if state[0].shape[0] != 0:",
+            "        return mt_integer(state[0], a, b)",
+            "    return knuth_integer(state[1], a, b)",
+            "def rng_ratio(state):",
+            "    if state[0].shape[0] != 0:",
+            "        return mt_ratio(state[0])",
+            "    return knuth_ratio(state[1])",
+            "def rng_geometric_lq(state, p, lq):",
+            "    return 0"]
 
 
 def _imports(terms, prefix: str) -> list[str]:
@@ -354,7 +383,10 @@ def _template_and_jit(sample_tp, rng: str, overrides=()) -> list[str]:
                "_detach_S", "_detach_TP", "_detach_A"):
         lines.append(f"{fn} = _jit({fn})")
     lines.append(_ENTRY_POINTS)
-    if not _RNG_FUNCS[rng][3]:
+    if rng == EXACT_STREAMS:
+        lines += ["rng_integer = _inl(rng_integer)", "rng_ratio = _inl(rng_ratio)",
+                  "rng_geometric_lq = _jit(rng_geometric_lq)"]
+    elif not _RNG_FUNCS[rng][3]:
         lines.append("rng_geometric_lq = _jit(rng_geometric_lq)")
     return lines
 
@@ -471,7 +503,10 @@ def generate_generic_source(sampler: str, rng: str) -> str:
                       f"            slot{j}_after(idx, x, y, z, new, old, {state_view(t.module)}, TP[{j}])"]
     lines += _set_pixel_lines(None, sampler, after) + [""]
     lines += _template_and_jit(generic.sample_params(), rng)
-    return "\n".join(lines).replace("TP[-1]", f"TP[{len(slots)}]") + "\n"
+    src = "\n".join(lines).replace("TP[-1]", f"TP[{len(slots)}]") + "\n"
+    if rng == EXACT_STREAMS:             # the entry points' rng argument is the pair of states
+        src = src.replace("unmanaged(rng)", "(unmanaged(rng[0]), unmanaged(rng[1]))") + "EXACT_STREAMS = True\n"
+    return src
 
 
 _ENTRY_POINTS = """
@@ -585,6 +620,7 @@ def kernel_digest(terms: list[TermKernel], trackers: frozenset, sampler: str, rn
 
 def generic_digest(sampler: str, rng: str) -> tuple[str, str]:
     """(digest, source) of the generic kernel module for (sampler, rng) (once per process)."""
+    rng = generic_stream(sampler, rng)
     key = (sampler, rng, os.environ.get("CPM_INLINE", ""), os.environ.get("CPM_INLINE_TERMS", ""),
            os.environ.get("CPM_INLINE_TEMPLATE", "1"))
     if key not in _generic_digests:

@@ -147,15 +147,35 @@ _TP_ARG = {"sweep_exact": 3, "sweep_boundary": 2, "sweeps_exact": 4, "sweeps_bou
            "mcs_hooks": 2}
 
 
-class _Bound:
-    """A generic-module function that takes the model's TP and passes the packed tuple."""
+# Positional index of the random-state argument of the exact sampler's entry points: the
+# generic exact kernel takes the pair of stream states (compose.EXACT_STREAMS).
+_RNG_ARG = {"sweep_exact": 5, "sweeps_exact": 6}
+_NO_MT = np.zeros(0, dtype=np.uint32)
+_NO_KNUTH = np.zeros(0, dtype=np.int64)
 
-    def __init__(self, owner, fn, pos):
-        self._owner, self._fn, self._pos = owner, fn, pos
+
+def stream_pair(state: np.ndarray) -> tuple:
+    """The generic exact kernel's ``rng`` argument for a model's own state array (the same
+    array, drawn from in place; the other stream's slot empty)."""
+    if state.dtype == np.uint32:
+        return (state, _NO_KNUTH)
+    if state.dtype == np.int64:
+        return (_NO_MT, state)
+    raise TypeError(f"not an exact-sampler random state: {state.dtype}[{state.shape[0]}]")
+
+
+class _Bound:
+    """A generic-module function that takes the model's TP and passes the packed tuple (and,
+    in the exact kernel, its random state as the pair of streams)."""
+
+    def __init__(self, owner, fn, pos, rng_pos=None):
+        self._owner, self._fn, self._pos, self._rng = owner, fn, pos, rng_pos
 
     def __call__(self, *args):
         a = list(args)
         a[self._pos] = self._owner.packed(a[self._pos])
+        if self._rng is not None:
+            a[self._rng] = stream_pair(a[self._rng])
         return self._fn(*a)
 
     def __getattr__(self, name):            # dispatcher attributes (signatures, ...)
@@ -175,8 +195,9 @@ class GenericKernels:
         self.DIGEST = module.DIGEST
         self._src = None
         self._packed = None
+        both = getattr(module, "EXACT_STREAMS", False)
         for name, pos in _TP_ARG.items():
-            setattr(self, name, _Bound(self, getattr(module, name), pos))
+            setattr(self, name, _Bound(self, getattr(module, name), pos, _RNG_ARG.get(name) if both else None))
 
     def packed(self, TP):
         if TP is not self._src:

@@ -6,6 +6,8 @@ zero work (0 attempts, 0 MCS, no pixels), so no later call compiles or loads cod
 ``spawn`` starts ``python -m cpm.kernels.warm <args.pkl>`` detached: it imports the module
 file, compiles the same entry points from a pickled copy of the arguments, and writes the
 ``compiled`` marker (``compose.mark_compiled``) that makes the next run choose that module.
+``spawn_warmup`` starts ``python -m cpm.kernels.warm --generic``: every generic kernel, as
+``cpm warmup`` compiles them (a fresh machine's first run starts it).
 """
 from __future__ import annotations
 
@@ -40,6 +42,9 @@ def _compile(K, sampler, S, TP, A, rng_state, term_out, full) -> None:
     K.set_pixels(np.zeros(0, dtype=np.int64), np.int32(0), S, TP)
     stats = np.zeros(4, dtype=np.int64)
     state = rng_state.copy()
+    if getattr(K, "EXACT_STREAMS", False) and not hasattr(K, "packed"):   # the raw generic exact module
+        from cpm.kernels.generic import stream_pair
+        state = stream_pair(state)
     if sampler == "exact":
         trace = np.zeros((0, 10), dtype=np.float64)
         K.sweep_exact(0, 0, S, TP, A, state, term_out, trace, stats)
@@ -95,13 +100,51 @@ def spawn(digest: str, module_path: Path, sampler: str, S, TP, A, rng_state, ter
     return True
 
 
+# The lock name of the background ``cpm warmup`` (spawn_warmup): one at a time per cache folder.
+WARMUP_LOCK = "generic-warmup"
+
+
+def spawn_warmup() -> bool:
+    """Compile every generic kernel (what ``cpm warmup`` does: both samplers, so that later new
+    term sets start at once whichever sampler they use) in a detached low-priority process;
+    False when one is already running."""
+    from cpm.kernels import compose
+    if not compose.try_lock(WARMUP_LOCK):
+        return False
+    root = str(Path(__file__).resolve().parents[2])            # the folder holding the cpm package
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH")) if p))
+    try:
+        p = subprocess.Popen([sys.executable, "-m", "cpm.kernels.warm", "--generic"], env=env, start_new_session=True,
+                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    except BaseException:
+        compose.unlock(WARMUP_LOCK)
+        raise
+    if getattr(p, "pid", None):
+        compose.set_lock_owner(WARMUP_LOCK, p.pid)
+    return True
+
+
+def _warm_generic() -> int:
+    from cpm.cli.warmup import KERNELS, warm_one
+    from cpm.kernels import compose
+    try:
+        for sampler, _, version, _ in KERNELS:
+            warm_one(sampler, version)
+    finally:
+        compose.unlock(WARMUP_LOCK)
+    return 0
+
+
 def main(argv=None) -> int:
     from cpm.kernels import compose
-    path = Path((argv or sys.argv[1:])[0])
+    argv = argv or sys.argv[1:]
     try:
         os.nice(10)
     except OSError:
         pass
+    if argv[0] == "--generic":
+        return _warm_generic()
+    path = Path(argv[0])
     try:
         with open(path, "rb") as f:
             digest, module_path, sampler, S, TP, A, rng_state, term_out = pickle.load(f)

@@ -19,13 +19,19 @@ SCENES = [
     ("models/protocell/protocell.cc3d", "exact", 3, 3),
     ("@chemotaxis_by_cell_id_test_run/chemotaxis_by_cell_id.cc3d", "boundary", 5, 20),
     ("@elongationTest3D_test_run/elongationTest3D.cc3d", "exact", 5, 3),
+    # the generic exact kernel serves both exact streams (compose.EXACT_STREAMS): Knuth's Legacy
+    # generator of CompuCell3D < 4.3 beside the MersenneTwister rows above
+    ("models/cellsort/cellsort.xml@4.2.4", "exact", 11, 5),
 ]
 
 
 def _run(path, sampler, seed, mcs, kind, monkeypatch):
     from cpm import api
     monkeypatch.setenv("CPM_KERNEL", kind)
-    sim = api.simulation(path, sampler=sampler, seed=seed)
+    path, _, version = str(path).partition("@4")
+    sim = api.simulation(path, sampler=sampler, seed=seed, cc3d_version=("4" + version) if version else None)
+    if version:
+        assert sim.rng_kind == "knuth"
     assert sim.kernel_kind == kind, sim.generic_reason
     api.run(sim, steps=mcs)
     n = sim.cells.next_id
@@ -49,7 +55,7 @@ def test_generic_and_specialised_kernels_give_identical_runs(model, sampler, see
 def test_every_term_of_these_scenes_has_a_generic_slot():
     from cc3dml.parse import load_model
     for model, sampler, _, _ in SCENES:
-        sim = Simulation(load_model(model_path(model)), sampler=sampler, seed=1)
+        sim = Simulation(load_model(model_path(model.partition("@4")[0])), sampler=sampler, seed=1)
         plan, why = generic.pack_plan(sim.term_kernels, sim.trackers)
         assert plan is not None, (model, why)
         assert [generic.SLOTS[i].key for i in plan.slots] == [tk.key for tk in sim.term_kernels]
@@ -119,6 +125,7 @@ def test_background_compile_marks_the_specialised_kernel_compiled(monkeypatch, t
     (cmd, kw), = started
     assert cmd[1:3] == ["-m", "cpm.kernels.warm"] and kw["env"]["CPM_KERNEL"] == "specialised"
     sigs = {n: len(getattr(sim.K, n).signatures) for n in ("set_pixels", "sweep_boundary", "sweeps_boundary")}
+    monkeypatch.setattr(warm.os, "nice", lambda n: 0)          # the child lowers its priority: not this process
     assert warm.main([cmd[3]]) == 0
     assert marked == [digest]
     assert {n: len(getattr(sim.K, n).signatures) for n in sigs} == sigs     # stand-ins have the real types
@@ -162,3 +169,22 @@ def test_load_generic_waits_for_a_compile_in_another_process(monkeypatch):
     monkeypatch.setattr(compose, "_load", lambda d, src: d)
     assert compose.load_generic("boundary", "fast") == compose.generic_digest("boundary", "fast")[0]
     assert waited == [compose.generic_digest("boundary", "fast")[0]]
+
+
+def test_a_fresh_machine_compiles_every_generic_kernel_in_one_background_process(monkeypatch):
+    """A first run with no generic kernel compiled starts one detached ``cpm warmup``-like process
+    (both samplers: a later exact run starts at once too), not a second while it runs; that
+    process warms every kernel of ``cpm warmup`` and frees its lock when done."""
+    import subprocess
+    from cpm.cli import warmup
+    from cpm.kernels import warm
+    started = []
+    monkeypatch.setattr(subprocess, "Popen", lambda cmd, **kw: started.append(cmd))
+    assert warm.spawn_warmup() and not warm.spawn_warmup()
+    assert [c[1:] for c in started] == [["-m", "cpm.kernels.warm", "--generic"]]
+    warmed = []
+    monkeypatch.setattr(warmup, "warm_one", lambda sampler, version: warmed.append(sampler))
+    monkeypatch.setattr(warm.os, "nice", lambda n: 0)          # the child lowers its priority: not this process
+    assert warm.main(["--generic"]) == 0
+    assert warmed == [k[0] for k in warmup.KERNELS] and set(warmed) == {"boundary", "exact"}
+    assert not list(compose._cache_dir().glob(f"k_{warm.WARMUP_LOCK}.compiling"))
