@@ -30,13 +30,17 @@ from benchmarks.common import machine, write_json
 GENOME = "5350305554554405444054044"          # evolved, trial 1 (25 cells but for 3 gaps: 22 cells)
 
 
-def timed_evaluations(genome, runs, cycles, jobs, repeats, seed0=100):
+def timed_evaluations(genome, runs, cycles, jobs, repeats, seed0=100, cpu=None):
+    """Wall seconds and results of ``repeats`` evaluations; ``cpu`` (a list): this process's CPU
+    seconds of each are appended (meaningful for jobs = 1: on a shared machine the robust measure)."""
     from cpm.protocell import evaluate
     secs, evs = [], []
     for k in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         ev = evaluate(genome, runs=runs, cycles=cycles, jobs=jobs, seed=seed0 + k)
         secs.append(time.perf_counter() - t)
+        if cpu is not None:
+            cpu.append(time.process_time() - c)
         evs.append(ev)
     return secs, evs
 
@@ -75,12 +79,17 @@ def main(argv=None):
     evaluate(GENOME, runs=jobs, cycles=1, jobs=jobs)
 
     print("1. evolution setting: T = 10, K = 4", flush=True)
-    s1, e1 = timed_evaluations(GENOME, 4, 10, 1, reps)
+    load0 = os.getloadavg()
+    c1: list = []
+    s1, e1 = timed_evaluations(GENOME, 4, 10, 1, reps, cpu=c1)
     sN, eN = timed_evaluations(GENOME, 4, 10, jobs, reps, seed0=200)
     out["T10_K4"] = {"jobs_1_s": s1, "jobs_all_s": sN, "jobs_1_median_s": statistics.median(s1),
-                     "jobs_all_median_s": statistics.median(sN)}
-    print(f"   1 process: {statistics.median(s1):.2f} s per evaluation; {jobs} processes: "
-          f"{statistics.median(sN):.2f} s  (target 2 s)", flush=True)
+                     "jobs_all_median_s": statistics.median(sN), "jobs_1_cpu_s": c1,
+                     "jobs_1_cpu_median_s": statistics.median(c1), "loadavg_before": load0,
+                     "loadavg_after": os.getloadavg()}
+    print(f"   1 process: {statistics.median(s1):.2f} s per evaluation ({statistics.median(c1):.2f} CPU s); "
+          f"{jobs} processes: {statistics.median(sN):.2f} s  (target 2 s; load average "
+          f"{load0[0]:.1f} -> {os.getloadavg()[0]:.1f})", flush=True)
 
     print("2. analysis setting: T = 50, K = 10", flush=True)
     if args.full:
@@ -109,6 +118,7 @@ def main(argv=None):
     print(f"   CompuCell3D per-cell steppables: kernel {100 * sp['kernel_share']:.1f} %, steppables "
           f"{100 * sp['steppable_share']:.2f} %", flush=True)
     r = e1[0].run_results[0]
+    out["per_run_cpu_s"] = statistics.median(c1) / 4
     out["per_run"] = {"mcs": 4100, "kernel_ms_per_mcs": 1e3 * r.sweep_seconds / 4100,
                       "evaluations_per_mcs": r.evaluated / 4100,
                       "kernel_us_per_evaluation": 1e6 * r.sweep_seconds / max(r.evaluated, 1),

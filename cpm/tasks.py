@@ -20,6 +20,12 @@ Invariants (what callers rely on):
   result is recorded); a kill loses at most that many and memory stays bounded.
 * Tasks are submitted in the order given (put the most expensive first so a batch does not end on
   one long task); results are keyed, so the order of completion changes nothing.
+* Tasks known before the batch that needs them (the next generation's random genomes of a GA) can
+  fill a batch's tail: :class:`Ahead` holds them; ``run_tasks(..., ahead=A)`` submits them once its
+  own tasks are all submitted and the window has room, returns when its own tasks are done (the
+  ahead ones run on), and a later call with the same ``A`` takes over those of its tasks that ``A``
+  holds, finished or in flight.  Their results are stored by the call whose tasks they are, so the
+  results, the store and what a kill loses are those of running each batch alone.
 
 Executors: any ``concurrent.futures.Executor``: :class:`InlineExecutor` (runs each task when it is
 submitted, in this process), :func:`process_pool` (worker processes, forked where the platform
@@ -40,7 +46,7 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExe
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Optional
 
-__all__ = ["Task", "Tally", "StoreError", "JsonDir", "Journal", "MemoryStore", "InlineExecutor", "run_tasks",
+__all__ = ["Task", "Tally", "StoreError", "JsonDir", "Journal", "MemoryStore", "InlineExecutor", "Ahead", "run_tasks",
            "default_window", "process_pool", "dask_executor", "stderr_progress", "atomic_write"]
 
 
@@ -291,17 +297,79 @@ def dask_executor(address: str):
 
 
 # ---------------------------------------------------------------------- the runner
+class Ahead:
+    """Tasks of a later batch that may run in an earlier batch's tail (see the module doc).
+
+    ``add(tasks)`` queues them (keys already held are ignored); ``run_tasks(..., ahead=self)``
+    submits queued ones into free window slots after its own tasks, and takes over the tasks of its
+    own that are queued (submitted as its own), in flight or finished here.  ``cancel()`` drops all
+    (a finished batch sequence: call it in a ``finally``).  Nothing is stored here but futures: an
+    ahead task's exception is raised by the call that takes it over, as if it had run there."""
+
+    def __init__(self):
+        self.queue: list = []                 # not submitted yet, in the order added
+        self.futures: dict = {}               # key -> (future, task), submitted
+        self._keys: set = set()
+
+    def add(self, tasks: Iterable[Task]) -> None:
+        for t in tasks:
+            if t.key not in self._keys:
+                self._keys.add(t.key)
+                self.queue.append(t)
+
+    def __len__(self) -> int:
+        return len(self._keys)
+
+    def take(self, key: str):
+        """The future of ``key`` if it was submitted (then it is no longer held), else None (a queued
+        one is dropped from the queue: the caller submits it itself)."""
+        if key not in self._keys:
+            return None
+        self._keys.discard(key)
+        if key in self.futures:
+            return self.futures.pop(key)[0]
+        self.queue = [t for t in self.queue if t.key != key]
+        return None
+
+    def in_flight(self) -> int:
+        return sum(1 for f, _ in self.futures.values() if not f.done())
+
+    def submit_next(self, executor: Executor) -> bool:
+        if not self.queue:
+            return False
+        t = self.queue.pop(0)
+        self.futures[t.key] = (executor.submit(t.fn, *t.args), t)
+        return True
+
+    def discard(self, stale: Callable[[str], bool]) -> None:
+        """Drop (and cancel) the held tasks whose key ``stale(key)`` is true (no batch will ask for them)."""
+        for k in [k for k in self._keys if stale(k)]:
+            self._keys.discard(k)
+            if k in self.futures:
+                self.futures.pop(k)[0].cancel()
+        self.queue = [t for t in self.queue if t.key in self._keys]
+
+    def cancel(self) -> None:
+        for f, _ in self.futures.values():
+            f.cancel()
+        self.queue, self.futures, self._keys = [], {}, set()
+
+
 def run_tasks(tasks: Iterable[Task], executor: Optional[Executor] = None, *, store=None,
               window: Optional[int] = None, progress: Optional[Callable[[Tally], None]] = None,
-              on_result: Optional[Callable[[Task, Any, bool], None]] = None) -> dict:
+              on_result: Optional[Callable[[Task, Any, bool], None]] = None,
+              ahead: Optional[Ahead] = None) -> dict:
     """Run every task whose key ``store`` does not hold; {key: result} for all tasks, in task order.
 
     ``executor``: default :class:`InlineExecutor`.  ``store``: :class:`JsonDir`, :class:`Journal`
     or None (in memory).  ``window``: tasks in flight at most (default :func:`default_window`).
     ``on_result(task, result, cached)``: called once per task as its result is known (cached ones
     first, in task order; then in order of completion).  ``progress(tally)``: after the cached
-    results are counted and after every computed one.  A task that raises cancels the tasks not
-    started yet and the exception propagates; results stored until then stay stored."""
+    results are counted and after every computed one.  ``ahead``: an :class:`Ahead` whose tasks
+    fill free window slots once these are all submitted, and whose tasks of this batch are taken
+    over (a taken-over result is stored and reported like one computed here).  A task that raises
+    cancels the tasks not started yet and the exception propagates; results stored until then
+    stay stored."""
     tasks = list(tasks)
     keys = [t.key for t in tasks]
     if len(set(keys)) != len(keys):
@@ -324,6 +392,15 @@ def run_tasks(tasks: Iterable[Task], executor: Optional[Executor] = None, *, sto
         progress(tally)
     todo = [t for t in tasks if t.key not in results]
     pending: dict = {}
+    if ahead is not None:                    # this batch's tasks that ran (or run) ahead: take them over
+        rest = []
+        for t in todo:
+            f = ahead.take(t.key)
+            if f is None:
+                rest.append(t)
+            else:
+                pending[f] = t
+        todo = rest
     nxt = 0
     try:
         while nxt < len(todo) or pending:
@@ -332,8 +409,15 @@ def run_tasks(tasks: Iterable[Task], executor: Optional[Executor] = None, *, sto
                 pending[executor.submit(t.fn, *t.args)] = t
                 nxt += 1
                 tally.in_flight = len(pending)
-            finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+            if ahead is not None and nxt == len(todo):
+                while ahead.queue and len(pending) + ahead.in_flight() < window:
+                    ahead.submit_next(executor)
+            # an ahead task finishing also frees a slot: wake for it too
+            running = list(pending) + ([f for f, _ in ahead.futures.values() if not f.done()] if ahead else [])
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
             for f in finished:
+                if f not in pending:
+                    continue
                 t = pending.pop(f)
                 results[t.key] = store.put(t.key, f.result())
                 tally.done += 1

@@ -18,7 +18,10 @@
 * Evaluation goes through cpm's task runner (:mod:`cpm.tasks`) on a ``concurrent.futures``
   executor: processes (``--workers N``, default all cores), ``--workers 1`` in this process,
   or a ``dask.distributed`` cluster (``--scheduler ADDRESS``; dask is optional:
-  ``pip install "cpm-potts[dask]"``).  One evaluation is one task, keyed by :func:`eval_key`.
+  ``pip install "cpm-potts[dask]"``).  One evaluation is one task, keyed by :func:`eval_key`
+  (the simulation fitness: one task per run, ``<key>:run<l>``).  The next generation's random
+  genomes do not depend on this generation's fitness (:func:`predicted_random`), so their runs
+  are queued behind this generation's and fill its tail (:class:`cpm.tasks.Ahead`).
 * After every generation ``checkpoint.json`` is replaced atomically: a typed, versioned record
   (:mod:`cpm.protocell.checkpoint`, validated on load) with every generation's population,
   roles, seeds and results, the next population and the generator's ``bit_generator.state``.
@@ -48,7 +51,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from cpm.rng import derive_seed
-from cpm.tasks import InlineExecutor, Journal, Task, atomic_write, dask_executor, process_pool, run_tasks
+from cpm.tasks import Ahead, InlineExecutor, Journal, Task, atomic_write, dask_executor, process_pool, run_tasks
 
 from . import checkpoint, ga
 from .checkpoint import Checkpoint, CheckpointError, GenerationRecord, check_result  # noqa: F401 (CheckpointError: for callers)
@@ -547,25 +550,18 @@ def resume_run(out: str, overrides: Optional[dict] = None) -> tuple:
 
 
 # ---------------------------------------------------------------------- one generation
-def evaluate_generation(ck: Checkpoint, executor: Executor, out: str, meter: "Progress") -> tuple:
-    """(seeds, results) of generation ``ck.next_generation``: carried survivors (``keep``), then
-    evaluations already in partial.jsonl, then the rest through the task runner (each result
-    journalled as it arrives)."""
-    cfg, gen, pop = ck.config, ck.next_generation, ck.next_population
-    seeds = [individual_seed(cfg["seed"], gen, i) for i in range(len(pop))]
-    results: list = [None] * len(pop)
-    if cfg["survivor_fitness"] == "keep":
-        for i, c in enumerate(ck.next_carried):
-            if c is not None:
-                results[i] = c
-    # largest morphologies first (cost ~ cells): the generation does not end on one long
-    # evaluation while the other workers idle; results go by key, so the order changes nothing else
-    todo = sorted((i for i in range(len(pop)) if results[i] is None), key=lambda i: -Genome.parse(pop[i]).n_cells)
-    # The simulation fitness runs as one task per run (lattice), not per genome: a generation's
-    # last tasks are then single runs and every worker stays busy to the end.  A genome's result
-    # is the same function of the same runs (fitness_of_runs), so the GA is unchanged.
+def evaluation_tasks(cfg: dict, gen: int, pop: list, seeds: list, todo: list) -> tuple:
+    """(tasks, index, need) evaluating individuals ``todo`` of generation ``gen``, largest
+    morphologies first (cost ~ cells: a generation does not end on one long evaluation while the
+    other workers idle; results go by key, so the order changes nothing else).  ``index``: task
+    key -> individual; ``need``: individual -> runs to wait for (simulation fitness).
+
+    The simulation fitness runs as one task per run (lattice), not per genome: a generation's last
+    tasks are then single runs and every worker stays busy to the end.  A genome's result is the
+    same function of the same runs (fitness_of_runs), so the GA is unchanged."""
+    todo = sorted(todo, key=lambda i: -Genome.parse(pop[i]).n_cells)
     per_run = cfg["fitness"] == "simulation"
-    tasks, index, runs_of, need = [], {}, {}, {}
+    tasks, index, need = [], {}, {}
     for i in todo:
         key = eval_key(gen, i, seeds[i], pop[i])
         if not per_run:
@@ -574,14 +570,66 @@ def evaluate_generation(ck: Checkpoint, executor: Executor, out: str, meter: "Pr
             continue
         from .replicates import run_replicate
         rts = _replicate_tasks(pop[i], seeds[i], cfg)
-        runs_of[i], need[i] = [], len(rts)
+        need[i] = len(rts)
         for rt in rts:
             tasks.append(Task(f"{key}:run{rt.index}", run_replicate, (rt,)))
             index[tasks[-1].key] = i
-        if not rts:                          # no cells: nothing to simulate
-            results[i] = fitness_of_runs([], cfg)
     if per_run:                              # a run of a big genome first, then round robin: no long tail
         tasks.sort(key=lambda t: (int(t.key.rsplit(":run", 1)[1]), todo.index(index[t.key])))
+    return tasks, index, need
+
+
+def predicted_random(ck: Checkpoint) -> list:
+    """(index, genome) of the random individuals of generation ``ck.next_generation + 1``, drawn now.
+
+    The GA step draws the same sequence whatever the fitness values: parent index pairs, crossover
+    masks and mutation draws of fixed sizes (side²), then the random genomes (ga.next_generation;
+    no alignment mode draws).  So ``ga.next_generation`` on a copy of the generator, with any
+    fitness, gives the next generation's random genomes before this one is evaluated.  Used only
+    to start their runs early: their task keys hold the genome and seed, so a wrong prediction
+    would only waste work, never change a result."""
+    cfg = ck.config
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = ck.rng_state
+    pop = [Genome.parse(g) for g in ck.next_population]
+    new, roles = ga.next_generation(rng, pop, [0.0] * len(pop), ga_params(cfg), [float("nan")] * len(pop))
+    return [(i, str(g)) for i, (g, r) in enumerate(zip(new, roles)) if r == "random"]
+
+
+def _run_ahead(ck: Checkpoint, ahead: Ahead) -> None:
+    """Queue the next generation's random individuals' tasks in ``ahead`` (none after the last)."""
+    cfg, nxt = ck.config, ck.next_generation + 1
+    if nxt >= cfg["generations"]:
+        return
+    rand = predicted_random(ck)
+    pop = {i: g for i, g in rand}
+    seeds = {i: individual_seed(cfg["seed"], nxt, i) for i in pop}
+    tasks, _, _ = evaluation_tasks(cfg, nxt, pop, seeds, list(pop))
+    ahead.add(tasks)
+
+
+def evaluate_generation(ck: Checkpoint, executor: Executor, out: str, meter: "Progress",
+                        ahead: Optional[Ahead] = None, look_ahead: bool = True) -> tuple:
+    """(seeds, results) of generation ``ck.next_generation``: carried survivors (``keep``), then
+    evaluations already in partial.jsonl, then the rest through the task runner (each result
+    journalled as it arrives).  With ``ahead``, this generation's tasks that the previous one
+    started are taken over and (``look_ahead``) the next generation's random individuals (known
+    now, :func:`predicted_random`) fill this generation's tail."""
+    cfg, gen, pop = ck.config, ck.next_generation, ck.next_population
+    seeds = [individual_seed(cfg["seed"], gen, i) for i in range(len(pop))]
+    results: list = [None] * len(pop)
+    if cfg["survivor_fitness"] == "keep":
+        for i, c in enumerate(ck.next_carried):
+            if c is not None:
+                results[i] = c
+    per_run = cfg["fitness"] == "simulation"
+    tasks, index, need = evaluation_tasks(cfg, gen, pop, seeds, [i for i in range(len(pop)) if results[i] is None])
+    runs_of = {i: [] for i in need}
+    for i, n in need.items():
+        if n == 0:                           # no cells: nothing to simulate
+            results[i] = fitness_of_runs([], cfg)
+    if ahead is not None and look_ahead:
+        _run_ahead(ck, ahead)
 
     def record(task, result, cached):
         i = index[task.key]
@@ -596,7 +644,10 @@ def evaluate_generation(ck: Checkpoint, executor: Executor, out: str, meter: "Pr
             meter.update(gen, cfg["generations"], sum(r is not None for r in results), len(pop), max(fs),
                          float(np.mean(fs)))
 
-    run_tasks(tasks, executor, store=partial_journal(out), on_result=record)
+    run_tasks(tasks, executor, store=partial_journal(out), on_result=record, ahead=ahead)
+    if ahead is not None:                    # this generation's tasks not asked for (none unless mispredicted)
+        prefix = f"g{gen}:"
+        ahead.discard(lambda k: k.startswith(prefix))
     return seeds, results
 
 
@@ -701,16 +752,19 @@ def run(cfg: dict, out: str, *, workers: Optional[int] = None, scheduler: Option
     log.line(f"{'resume' if resume else 'start'} generation {ck.next_generation} of {cfg['generations']}; "
              f"config {json.dumps(cfg)}")
     closer = lambda: None
+    ahead = Ahead()
     try:
         if gens and executor is None:
             executor, closer = make_executor(cfg, workers, scheduler)
-        for _ in gens:
+        for k, _ in enumerate(gens):
             t0 = time.perf_counter()
-            seeds, results = evaluate_generation(ck, executor, out, meter)
+            # the next generation's random genomes fill this one's tail (not past a stop_after)
+            seeds, results = evaluate_generation(ck, executor, out, meter, ahead, look_ahead=k + 1 < len(gens))
             advance(ck, seeds, results, rng)
             save_generation(out, ck)
             log.line(generation_summary(ck.history[-1], time.perf_counter() - t0), echo=True)
     finally:
+        ahead.cancel()
         closer()
         log.close()
     if plots and ck.finished:
