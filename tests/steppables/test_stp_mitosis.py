@@ -8,7 +8,6 @@ import pytest
 from cpm.cells import CLUSTER, TYPE
 from cpm.simulation import Simulation
 from steppables import MitosisSteppableBase, run_steppables
-from steppables.mitosis import MitosisSteppableClustersBase
 from tests.helpers import contact, make_model, volume
 
 
@@ -207,18 +206,15 @@ def test_random_orientation_is_reproducible_for_a_seed_and_conserves_pixels():
     assert results[0] == results[1]
 
 
-def test_zero_vector_and_clusters_are_refused():
+def test_zero_vector_is_refused():
+    # (cluster divisions: tests/steppables/test_cluster_mitosis.py)
     sim, cid = box_sim((24, 20, 1), (4, 13, 5, 10, 0, 0))
 
     def body(s):
         assert s.divide_cell_orientation_vector_based(s.fetch_cell_by_id(cid), 0, 0, 0) is False
         assert len(s.cell_list) == 1
-        with pytest.raises(NotImplementedError, match="compartmental cells"):
-            s.mitosisSteppable.doDirectionalMitosisAlongMajorAxisCompartments(1)
 
     run_body(sim, body)
-    with pytest.raises(NotImplementedError, match="MitosisSteppableClustersBase"):
-        MitosisSteppableClustersBase()
 
 
 def test_bundled_mitosis_model_grows_a_colony(tmp_path):
