@@ -12,6 +12,40 @@ KNOWN = ("TargetVolume", "LambdaVolume", "VolumeEnergyParameters", "VolumeEnergy
 LAMBDA_HINT = "a negative lambda rewards moving away from the target; use a value >= 0"
 
 
+def parse_energy_expression(el, ctx, quantity: str, tag: str):
+    """(expression, variables) of <VolumeEnergyExpression>/<SurfaceEnergyExpression>: an
+    <Expression> over Lambda<Q>, <Q> and <Q[0]>target, with <Variable Name Value/> constants
+    (CompuCell3D's ExpressionEvaluatorDepot::update); (None, {}) after an error."""
+    from cpm.model.expr import LawError, compile_law
+    names = (f"Lambda{quantity}", quantity, f"{quantity[0]}target")
+    ctx.check_children(el, ("Expression", "Variable", "BuiltinVariable"), f"<{tag}>")
+    for b in ctx.children(el, "BuiltinVariable"):
+        ctx.not_implemented(b, f"{tag} BuiltinVariable", f"<BuiltinVariable> is not supported in {tag}",
+                            "write " + ", ".join(names))
+    variables: dict[str, float] = {}
+    for v in ctx.children(el, "Variable"):
+        vname, val = ctx.attr(v, "Name"), ctx.float_attr(v, "Value")
+        if vname is None or val is None:
+            continue
+        if vname in names:
+            ctx.error(v, f'<Variable Name="{vname}"> redefines a built-in variable',
+                      ", ".join(names) + " are set by the plugin; choose another name")
+            continue
+        variables[vname] = val
+    expr_el = ctx.first(el, "Expression")
+    if expr_el is None:
+        ctx.error(el, f"<{tag}> needs an <Expression>",
+                  f"e.g. <Expression>{names[0]}*({names[1]}-{names[2]})^2</Expression>")
+        return None, {}
+    text = ctx.text(expr_el).strip()
+    try:
+        compile_law(text, variables, builtins=names, where=tag, example=f"{names[0]}*({names[1]}-{names[2]})^2")
+    except LawError as e:
+        ctx.error(expr_el, f"{tag}: {e.message}", e.hint)
+        return None, {}
+    return text, variables
+
+
 def parse_target_lambda(el, ctx, *, quantity: str, params_tag: str, expression_tag: str, cls, **extra):
     """Shared by Volume and Surface (same rules with different element names)."""
     target_tag, lambda_tag = f"Target{quantity}", f"Lambda{quantity}"
@@ -20,11 +54,10 @@ def parse_target_lambda(el, ctx, *, quantity: str, params_tag: str, expression_t
     lambda_el = ctx.first(el, lambda_tag)
     expr_el = ctx.first(el, expression_tag)
     name = el.get("Name")
-    expression = None
+    expression, variables = None, {}
     if expr_el is not None:
-        expression = ctx.text(expr_el).strip() or None
-        ctx.not_implemented(expr_el, f"{name} {expression_tag}",
-                            f"{expression_tag} is not implemented yet")
+        expression, variables = parse_energy_expression(expr_el, ctx, quantity, expression_tag)
+    extra["expression_variables"] = variables
 
     if per_type:
         if target_el is not None or lambda_el is not None:

@@ -118,6 +118,13 @@ GENERIC_SLOTS = (Slot(__name__, "delta_global", ((F8, 1),)),
                  Slot(__name__, "delta_by_cell", ((F8, 1),)))
 
 
-def make_term(p, sim) -> SurfaceTerm:
-    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+def make_term(p, sim) -> Term:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/); with a
+    SurfaceEnergyExpression, cpm/energy/surface_expression.py's."""
+    if p.params.expression is not None:
+        if getattr(sim, "hexagonal", False):
+            raise NotImplementedError("SurfaceEnergyExpression on the hexagonal lattice is not implemented yet "
+                                      "(its surface factor): use the square lattice or the quadratic Surface energy")
+        from cpm.energy.surface_expression import make_term as expression_term
+        return expression_term(p, sim, p.params.scale)
     return SurfaceTerm(p.params, sim.n_types, column=p.xml_name or "Surface")

@@ -109,6 +109,10 @@ GENERIC_SLOTS = (Slot(__name__, "delta_global", ((F8, 1),)),
                  Slot(__name__, "delta_by_cell", ((F8, 1),)))
 
 
-def make_term(p, sim) -> VolumeTerm:
-    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/)."""
+def make_term(p, sim) -> Term:
+    """The term of PluginSpec ``p`` (its descriptor: cpm/model/plugins/); with a
+    VolumeEnergyExpression, cpm/energy/volume_expression.py's."""
+    if p.params.expression is not None:
+        from cpm.energy.volume_expression import make_term as expression_term
+        return expression_term(p, sim)
     return VolumeTerm(p.params, sim.n_types, column=p.xml_name or "Volume")

@@ -94,7 +94,8 @@ class VolumeParams:
     target: float = 0.0                        # global mode
     lambda_: float = 0.0                       # global mode
     by_type: dict[int, tuple[float, float]] = field(default_factory=dict)   # type -> (target, lambda); by_type mode
-    expression: Optional[str] = None           # VolumeEnergyExpression (not implemented by the engine yet)
+    expression: Optional[str] = None           # VolumeEnergyExpression (cpm/energy/volume_expression.py)
+    expression_variables: dict[str, float] = field(default_factory=dict)   # its <Variable> constants
 
 
 @dataclass
@@ -105,7 +106,8 @@ class SurfaceParams:
     by_type: dict[int, tuple[float, float]] = field(default_factory=dict)
     scale: float = 1.0                         # ScaleSurface
     neighbor_order: Optional[int] = None       # Surface's NeighborOrder child (None = SurfaceTracker default)
-    expression: Optional[str] = None
+    expression: Optional[str] = None           # SurfaceEnergyExpression (cpm/energy/surface_expression.py)
+    expression_variables: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass

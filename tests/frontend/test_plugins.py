@@ -84,9 +84,9 @@ def test_volume_errors():
     assert "LambdaVolume must be >= 0, got -1" in msg
     msg = one_error(model_xml(body='<Plugin Name="Volume"><TargetVolume>25</TargetVolume></Plugin>'))
     assert "<TargetVolume> needs <LambdaVolume> beside it" in msg
-    e = errors(model_xml(body='<Plugin Name="Volume"><VolumeEnergyExpression>x</VolumeEnergyExpression>'
-                              '</Plugin>'))
-    assert e.only_not_implemented and e.not_implemented == ["Volume VolumeEnergyExpression"]
+    msg = one_error(model_xml(body='<Plugin Name="Volume"><VolumeEnergyExpression>x</VolumeEnergyExpression>'
+                                   '</Plugin>'))          # the expression is an <Expression> child
+    assert "<VolumeEnergyExpression> needs an <Expression>" in msg
 
 
 @pytest.mark.parametrize("plugin", ["Surface", "SurfaceFlex", "SurfaceLocalFlex", "SurfaceEnergy"])
