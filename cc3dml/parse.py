@@ -288,8 +288,9 @@ def _build(root: Any, diag: Diagnostics, source_file: Optional[str], base_dir: O
                 ctx.error(el, f"unknown steppable '{typ}'", did_you_mean(typ, known_steppables, "steppables"))
             continue
         result = parser.parse(el, ctx)
-        if parser.role == ROLE_INITIALIZER:
+        if parser.role == ROLE_INITIALIZER or parser.requires:     # plugins its init() loads
             init_parsers.append(parser)
+        if parser.role == ROLE_INITIALIZER:
             if result is not None:
                 initializers.append(result)
         else:

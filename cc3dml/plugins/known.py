@@ -51,7 +51,6 @@ NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "PIFDumper": "PIFDumper",
     "ReactionDiffusionSolverFE_OpenCL_Implicit": "ReactionDiffusionSolverFE_OpenCL_Implicit",
     "ReactionDiffusionSolverFE_SavHog": "ReactionDiffusionSolverFE_SavHog",
-    "ReactionDiffusionSolverFVM": "ReactionDiffusionSolverFVM",
     "SteadyStateDiffusionSolver": "SteadyStateDiffusionSolver",
     "SteadyStateDiffusionSolver2D": "SteadyStateDiffusionSolver2D",
 }
