@@ -338,7 +338,10 @@ class Simulation:
         S, TP, A = self.S, self.TP, self.A
         st = np.zeros(4, dtype=np.int64)
         t0 = time.perf_counter()
-        if self.sampler == "exact":
+        if self.fixed_steppers:          # PDESolverCaller, Secretion fields: act between attempts
+            from cpm.pde.fixed import sweep as sweep_fixed
+            sweep_fixed(self, lambda a, b: self._sweep_attempts(a, b, st))
+        elif self.sampler == "exact":
             if self._trace is not None:
                 self._sweep_traced(S, TP, A, st)
             else:
@@ -363,7 +366,7 @@ class Simulation:
         ``self.mcs`` at the last MCS swept."""
         if n_mcs <= 0:
             return SweepStats()
-        if n_mcs == 1 or self._trace is not None or self.solvers:
+        if n_mcs == 1 or self._trace is not None or self.solvers or self.fixed_steppers:
             out = SweepStats()
             for k in range(n_mcs):
                 if k:
@@ -392,15 +395,28 @@ class Simulation:
         self.stats.boundary_hits += out.boundary_hits
         return out
 
-    def _sweep_traced(self, S, TP, A, st):
+    def _sweep_traced(self, S, TP, A, st, start=0, stop=None):
         buf = self._trace.buffer
-        a = 0
+        stop = self.n_attempts if stop is None else stop
+        a = start
         while True:
             before = st[2]
-            a = self.K.sweep_exact(self.n_attempts, a, S, TP, A, self.rng_state, self.term_out, buf, st)
+            a = self.K.sweep_exact(stop, a, S, TP, A, self.rng_state, self.term_out, buf, st)
             self._trace.write(buf[: st[2] - before])
-            if a >= self.n_attempts:
+            if a >= stop:
                 break
+
+    def _sweep_attempts(self, start, stop, st):
+        """Copy attempts ``start .. stop-1`` of this MCS (the fixed steppers act in between; the
+        boundary sampler is memoryless, so a segment is its share of the attempts)."""
+        S, TP, A = self.S, self.TP, self.A
+        if self.sampler == "exact":
+            if self._trace is not None:
+                self._sweep_traced(S, TP, A, st, start, stop)
+            else:
+                self.K.sweep_exact(stop, start, S, TP, A, self.rng_state, self.term_out, _NO_TRACE, st)
+            return
+        self.K.sweep_boundary(stop - start, S, TP, A, self.rng_state, self.term_out, st)
 
     # ------------------------------------------------------------------ trace output
     def start_trace(self, path):

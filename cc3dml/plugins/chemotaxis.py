@@ -144,7 +144,8 @@ def parse(el, ctx):
                 ctx.warn(e, f"ChemotaxisByType for type {e.get('Type')} in field {name} is given again: the later "
                             "entry is used, as in CompuCell3D")
             spec.by_type[cd.type_id] = cd
-        if solver not in ("DiffusionSolverFE", "ReactionDiffusionSolverFE"):
+        from .known import NOT_IMPLEMENTED_STEPPABLES
+        if solver in NOT_IMPLEMENTED_STEPPABLES:
             ctx.not_implemented(cf, solver, f"Chemotaxis on field {name}: its solver {solver} is not implemented yet")
             continue
         params.fields.append(spec)

@@ -80,6 +80,7 @@ class SolverDialect:
     unused: dict = field(default_factory=lambda: UNUSED)   # DiffusionData elements read, never used
     delta_x_note: str = ("DeltaX barely matters in CompuCell3D's DiffusionSolverFE: the constants are per "
                          "pixel and MCS; it only scales ConstantDerivative values on axes 1 or 2 pixels long")
+    field_known: tuple = ()                   # extra <DiffusionField> children (KernelDiffusionSolver's)
 
 
 DIFFUSION_SOLVER_FE = SolverDialect()
@@ -415,7 +416,7 @@ def parse_solver(el, ctx, dialect: SolverDialect, spec_cls):
     if not fields:
         ctx.warn(el, f"{NAME} declares no <DiffusionField>: it has no effect")
     for fe in fields:
-        ctx.check_children(fe, FIELD_KNOWN, "<DiffusionField>")
+        ctx.check_children(fe, FIELD_KNOWN + dialect.field_known, "<DiffusionField>")
         name = field_name_of(fe)
         if not name:
             ctx.error(fe, "<DiffusionField> has no name", 'add <FieldName>FGF</FieldName> to its <DiffusionData> '

@@ -154,9 +154,11 @@ class SurfaceTrackerParams:
 
 @dataclass
 class SecretionParams:
-    """Secretion without <Field> children (the only form accepted): no effect on the dynamics."""
+    """The Secretion plugin: its ``<Field>`` secretion (cpm.model.pde_specs.SecretionFieldSpec, XML
+    order; run inside the sweep, cpm/pde/fixed.py) and the trackers its FieldSecretor uses."""
     disable_pixel_tracker: bool = False
     disable_boundary_pixel_tracker: bool = False
+    fields: tuple = ()
 
 
 # ---------------------------------------------------------------- initializers (C++ steppables)

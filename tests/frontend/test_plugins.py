@@ -231,13 +231,13 @@ def test_surface_tracker_params():
 def test_secretion_without_fields():
     m = parse(model_xml(body='<Plugin Name="Secretion"/>'))
     assert m.warnings == ["model.xml:10: /CompuCell3D/Plugin[@Name='Secretion']: Secretion declares no "
-                          "fields: it has no effect"]
+                          "<Field>: it secretes only through steppables' get_field_secretor"]
     assert m.load_order == ["CellType", "VolumeTracker", "CenterOfMass", "Secretion", "PixelTracker",
                             "BoundaryPixelTracker"]
     m = parse(model_xml(body='<Plugin Name="Secretion"><DisableBoundaryPixelTracker/></Plugin>'))
     assert "BoundaryPixelTracker" not in m.load_order
     e = errors(model_xml(body='<Plugin Name="Secretion"><Field Name="FGF"/></Plugin>'))
-    assert e.not_implemented == ["Secretion"]
+    assert "Secretion: field 'FGF' is not declared by any PDE solver of the model" in e.messages()[0]
 
 
 def test_initializers_load_volume_tracker():
@@ -280,9 +280,9 @@ def test_not_implemented_plugin_is_reported_as_such():
 
 
 def test_not_implemented_steppable():
-    e = errors(model_xml(body='<Steppable Type="FlexibleDiffusionSolverFE"><DiffusionField/></Steppable>'))
-    assert e.not_implemented == ["FlexibleDiffusionSolverFE"]
-    assert ("steppable FlexibleDiffusionSolverFE is a CompuCell3D steppable that is not implemented yet"
+    e = errors(model_xml(body='<Steppable Type="AdvectionDiffusionSolverFE"><DiffusionField/></Steppable>'))
+    assert e.not_implemented == ["AdvectionDiffusionSolverFE"]
+    assert ("steppable AdvectionDiffusionSolverFE is a CompuCell3D steppable that is not implemented yet"
             in e.messages()[0])
     assert "unknown steppable 'PIFInitialiser' (hint: did you mean 'PIFInitializer'?)" in one_error(
         model_xml(body='<Steppable Type="PIFInitialiser"/>'))
