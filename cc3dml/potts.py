@@ -254,8 +254,7 @@ def parse_potts(el, ctx: ParseContext) -> Optional[PottsSpec]:
     if (e := first("LatticeType")) is not None:
         name = ctx.text(e).strip()
         if name.lower() == "hexagonal":
-            spec.lattice_type = "Hexagonal"
-            ctx.not_implemented(e, "LatticeType Hexagonal", "the hexagonal lattice is not implemented yet")
+            spec.lattice_type = "Hexagonal"         # cpm/hex_lattice.py (what runs there: cpm/hex_support.py)
         elif name.lower() != "square":
             ctx.warn(e, f"unknown LatticeType '{name}': CompuCell3D uses the square lattice",
                      did_you_mean(name, ("Square", "Hexagonal")))

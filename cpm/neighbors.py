@@ -34,6 +34,7 @@ import numpy as np
 from numba import njit
 
 from cpm.kernels.jit import OPTIONS, hot
+from cpm.site_offsets import flat_at, offset_at
 
 __all__ = [
     "offsets", "shell_distances", "shell_sizes", "order_for_distance",
@@ -432,8 +433,12 @@ def unravel(idx, nx, ny):
 # Fast path for neighbour loops: flat offsets, valid for sites at least ``margin`` away from
 # every lattice edge along each axis (there no wrap and no NoFlux test is needed).
 def flat_table(off: np.ndarray, dims) -> tuple[np.ndarray, np.ndarray]:
-    """(flat offsets int64[k], margin int64[3]) for an offset table on a lattice of ``dims``."""
+    """(flat offsets int64[k], margin int64[3]) for an offset table on a lattice of ``dims``
+    (a hexagonal table (k, 6, 3): flat (k, 6), cpm.hex_lattice.flat_table)."""
     nx, ny, _ = (int(d) for d in dims)
+    if np.ndim(off) == 3:
+        from cpm.hex_lattice import flat_table as hex_flat_table
+        return hex_flat_table(np.asarray(off, dtype=np.int64), dims)
     off = np.asarray(off, dtype=np.int64).reshape(-1, 3)
     flat = (off[:, 0] + nx * (off[:, 1] + ny * off[:, 2])).astype(np.int64)
     margin = np.abs(off).max(axis=0).astype(np.int64) if len(off) else np.zeros(3, dtype=np.int64)
@@ -453,6 +458,6 @@ def neighbor_at(idx, x, y, z, k, off, flat, inner, dims, per):
     (x, y, z): idx + flat[k] where ``inner`` (``interior`` for this table's margin), else
     ``neighbor_index`` (-1 outside a NoFlux lattice)."""
     if inner:
-        return idx + flat[k]
-    return neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                          per[0], per[1], per[2])
+        return idx + flat_at(flat, k, y, z)
+    dx, dy, dz = offset_at(off, k, y, z)     # square (k, 3) or hexagonal (k, 6, 3): cpm.site_offsets
+    return neighbor_index(x, y, z, dx, dy, dz, dims[0], dims[1], dims[2], per[0], per[1], per[2])

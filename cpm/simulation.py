@@ -55,6 +55,11 @@ class Simulation:
             self.semantics = dataclasses.replace(self.semantics,
                                                  length_constraint_precision_override=bool(length_constraint_float32))
         self.lattice = Lattice(potts.dim, potts.boundary)
+        # CompuCell3D's hexagonal lattice: per-parity-class offset tables (cpm/hex_lattice.py)
+        self.hexagonal = getattr(potts, "lattice_type", "Square") == "Hexagonal"
+        if self.hexagonal:
+            from cpm.hex_lattice import check_lattice
+            check_lattice(self.lattice.dims, self.lattice.periodic_arr)
         self.n_types = max(t.id for t in model.cell_types) + 1
         self.type_names = {t.id: t.name for t in model.cell_types}
         self.type_ids = {t.name: t.id for t in model.cell_types}
@@ -63,7 +68,7 @@ class Simulation:
             if t.frozen:
                 self.frozen[t.id] = 1
         self.cells = CellTable()
-        self.copy_offsets = neighbor_offsets(potts.neighbor_order, self.lattice.dims).astype(np.int64)
+        self.copy_offsets = self.neighbor_offsets(potts.neighbor_order)
         surf_order = 1
         st = model.plugin("SurfaceTracker")
         if st is not None and st.params is not None:
@@ -71,7 +76,7 @@ class Simulation:
         sp = model.plugin("Surface")
         if sp is not None and sp.params.neighbor_order is not None and st is None:
             surf_order = sp.params.neighbor_order
-        self.surface_offsets = neighbor_offsets(surf_order, self.lattice.dims).astype(np.int64)
+        self.surface_offsets = self.neighbor_offsets(surf_order)
         self._flat = flat_table(self.copy_offsets, self.lattice.dims) + flat_table(self.surface_offsets,
                                                                                    self.lattice.dims)
 
@@ -111,6 +116,9 @@ class Simulation:
         from cpm.energy.custom_acceptance import custom_acceptance_term
         if (acc_term := custom_acceptance_term(potts)) is not None:
             self.terms.append(acc_term)          # <Potts><CustomAcceptanceFunction>: the kernel's acceptance
+        if self.hexagonal:
+            from cpm.hex_support import check_simulation
+            check_simulation(self)
         self._build_kernels()
         # terms with per-MCS work (e.g. FPP records the MCS of link creation)
         self._before_sweep = [t for t in self.terms if "before_sweep" in t.hooks]
@@ -119,6 +127,14 @@ class Simulation:
         self.stats = SweepStats()
         self.sweep_seconds = 0.0
         self._trace = None
+
+    def neighbor_offsets(self, order: int) -> np.ndarray:
+        """Offsets of neighbour orders 1..order on this lattice, CompuCell3D's index order: int64
+        (k, 3), or (k, 6, 3) per parity class on the hexagonal lattice (cpm/hex_lattice.py)."""
+        if self.hexagonal:
+            from cpm import hex_lattice
+            return hex_lattice.offsets(order, self.lattice.dims, tuple(bool(p) for p in self.lattice.periodic_arr))
+        return neighbor_offsets(order, self.lattice.dims).astype(np.int64)
 
     # ------------------------------------------------------------------ setup
     def _add_bias_steppers(self):
@@ -164,6 +180,8 @@ class Simulation:
             trackers.add("inertia")
         if "inertia" in trackers:
             trackers.add("com")
+        if self.hexagonal:
+            trackers.add("hex")          # compose: the centre of mass in CompuCell3D's hex coordinates
         self.trackers = frozenset(trackers)
         self.TP = tuple(tk.params for tk in self.term_kernels)
         self._choose_kernels()
@@ -174,7 +192,7 @@ class Simulation:
         # or changing which cells are frozen).
         n = self.lattice.n_sites * len(self.copy_offsets) if self.sampler == "boundary" else 1
         idx_t = np.int32 if n < 2 ** 31 - 1 else np.int64
-        self._bnd = (_reverse_offsets(self.copy_offsets), np.full(n, -1, dtype=idx_t),
+        self._bnd = (_reverse_offsets(self.copy_offsets), np.full(n, -1, dtype=idx_t),   # rev: (k,) or (k, 6) hex
                      np.zeros(n, dtype=idx_t), np.zeros(1, dtype=np.int64))
         self.setup_seconds = time.perf_counter() - t0
         self.compile_seconds = 0.0
@@ -199,6 +217,8 @@ class Simulation:
         if mode not in ("auto", "generic", "specialised"):
             raise ValueError(f"CPM_KERNEL={mode!r}: expected auto, generic or specialised")
         plan, self.generic_reason = generic.pack_plan(self.term_kernels, self.trackers)
+        if self.hexagonal:               # other array layouts (k, 6, 3): a generic module of their own
+            plan, self.generic_reason = None, "the hexagonal lattice runs on the specialised kernel"
         self._background = None
         use_generic = False
         if plan is not None and mode == "generic":
@@ -461,7 +481,9 @@ class Simulation:
         lat = self.lattice
         x, y, z = (int(v) for v in lat.coords(tgt))
         per = lat.periodic_arr
-        for dx, dy, dz in self.copy_offsets:
+        from cpm.site_offsets import offset_at
+        for k in range(len(self.copy_offsets)):
+            dx, dy, dz = (int(v) for v in offset_at(self.copy_offsets, k, y, z))
             q = int(neighbor_index(x, y, z, dx, dy, dz, *lat.dims, per[0], per[1], per[2]))
             if q >= 0 and int(lat.field[q]) == new:
                 return q
@@ -476,6 +498,9 @@ class Simulation:
         if "com" in self.trackers:
             return cf[cell_id, XCM] / V, cf[cell_id, YCM] / V, cf[cell_id, ZCM] / V
         x, y, z = self.lattice.coords(np.nonzero(self.lattice.field == cell_id)[0])
+        if self.hexagonal:                     # CompuCell3D's positions of the sites
+            from cpm.hex_lattice import hex_coords
+            x, y, z = hex_coords(x, y, z)
         return float(x.mean()), float(y.mean()), float(z.mean())
 
     def cell_table_rows(self):
@@ -502,6 +527,13 @@ _NO_TRACE = np.zeros((0, 10), dtype=np.float64)
 
 
 def _reverse_offsets(off: np.ndarray) -> np.ndarray:
+    if off.ndim == 3:
+        from cpm.hex_lattice import reverse_offsets
+        return reverse_offsets(off)
+    return _reverse_square(off)
+
+
+def _reverse_square(off: np.ndarray) -> np.ndarray:
     """rev[k] = index of the offset −off[k] (neighbour shells are symmetric)."""
     rev = np.empty(len(off), dtype=np.int64)
     for k, o in enumerate(off):

@@ -18,7 +18,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "CellTypeMonitor": "CellTypeMonitor",
     "ChemotaxisDicty": "ChemotaxisDicty",
     "ConnectivityLocalFlex": "ConnectivityLocalFlex",
-    "Curvature": "Curvature",
     "CurvatureCalculator": "CurvatureCalculator",
     "Mitosis": "Mitosis",
     "MitosisSimple": "MitosisSimple",

@@ -13,7 +13,11 @@ def neighbor_pairs(field: np.ndarray, dims, periodic, offsets: np.ndarray):
     """For every site p and offset o with a valid neighbour q: (σ(p), σ(q), offset row).
 
     Ordered pairs: each unordered neighbour pair appears twice (once from each end).
+    A hexagonal table (k, 6, 3) is read per site class (cpm.hex_lattice.neighbor_pairs).
     """
+    if np.ndim(offsets) == 3:
+        from cpm.hex_lattice import neighbor_pairs as hex_neighbor_pairs
+        return hex_neighbor_pairs(field, dims, periodic, offsets)
     nx, ny, nz = dims
     idx = np.arange(field.size, dtype=np.int64)
     x, y, z = idx % nx, (idx // nx) % ny, idx // (nx * ny)

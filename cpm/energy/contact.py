@@ -16,7 +16,7 @@ from cpm.kernels.generic import Slot, F8, I8
 from cpm.kernels.jit import term
 from cpm.kernels.pair import OTHER_CLUSTERS, pair_delta
 from cpm.kernels.state import CI, DIMS, FIELD, PERIODIC
-from cpm.neighbors import flat_table, offsets as neighbor_offsets
+from cpm.neighbors import flat_table
 
 NAME = "Contact"
 
@@ -73,11 +73,19 @@ class ContactTerm(Term):
         self.column = column or self.name
 
     def _neighbourhood(self, sim):
-        """(offsets, weights): 1, or 1/distance with WeightEnergyByDistance."""
-        off = neighbor_offsets(self.params.neighbor_order, sim.lattice.dims).astype(np.int64)
+        """(offsets, weights): 1, or 1/distance with WeightEnergyByDistance (on the hexagonal
+        lattice the offsets are per parity class (k, 6, 3) and the distances CompuCell3D's
+        float32 hex lengths, equal for row k in every class)."""
+        off = sim.neighbor_offsets(self.params.neighbor_order)
         w = np.ones(len(off))
         if getattr(self.params, "weight_by_distance", False):
-            w = 1.0 / np.sqrt((off.astype(np.float64) ** 2).sum(axis=1))
+            if off.ndim == 3:
+                from cpm.hex_lattice import distances
+                lat = sim.lattice
+                d = distances(self.params.neighbor_order, lat.dims, tuple(bool(p) for p in lat.periodic_arr))
+                w = 1.0 / d[:, 0].astype(np.float64)
+            else:
+                w = 1.0 / np.sqrt((off.astype(np.float64) ** 2).sum(axis=1))
         return off, w
 
     def _pack(self, sim) -> tuple:

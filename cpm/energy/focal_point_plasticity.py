@@ -56,6 +56,7 @@ from cpm.kernels.jit import OPTIONS, hot
 from cpm.kernels.state import CF, CI, DIMS, FIELD, PERIODIC
 from cpm.neighbors import flat_table, interior, neighbor_at, offsets as neighbor_offsets
 from cpm.rng import fast_integer, fast_new
+from cpm.site_offsets import hex_precalc
 
 # The big helpers take the state and parameter tuples; a real call passes every array in
 # them (hundreds of words) and costs more than the work, so they are inlined at numba-IR
@@ -70,8 +71,8 @@ P_CFG, P_ST, P_LI, P_LF, P_FREE, P_HEAD, P_CNT, P_TABF, P_TABI, P_TYP = range(10
 P_OFF, P_CAND, P_RNG, P_CODE, P_CONST, P_STACK = range(10, 16)
 P_FLAT, P_MARGIN = 16, 17          # flat offsets and margin of P_OFF (cpm.neighbors.flat_table)
 # cfg int64
-C_LOCAL, C_SHUFFLE, C_LAW = 0, 1, 2
-NCFG = 3
+C_LOCAL, C_SHUFFLE, C_LAW, C_HEX = 0, 1, 2, 3      # C_HEX: the hexagonal lattice (positions: HexCoord)
+NCFG = 4
 # st int64: pending junction (kind or -1, idx, new, partner), live links, free slots, overflow, serial, mcs
 S_JKIND, S_JIDX, S_JNEW, S_JPART, S_LIVE, S_NFREE, S_OVERFLOW, S_SERIAL, S_MCS = range(9)
 NST = 9
@@ -292,6 +293,16 @@ def _precalc(sum_, V, p, inc, n):
     return xs + s * (V + inc)
 
 
+@_inline
+def _centroid(P, sum_, V, x, y, z, axis, inc, dims):
+    """precalculateCentroid along ``axis`` for site (x, y, z): the square lattice's integer
+    coordinate, or HexCoord's position on the hexagonal lattice (cpm.site_offsets.hex_precalc)."""
+    if P[P_CFG][C_HEX] != 0:
+        return hex_precalc(sum_, V, x, y, z, axis, inc, dims)
+    c = x if axis == 0 else (y if axis == 1 else z)
+    return _precalc(sum_, V, np.float64(c), inc, dims[axis])
+
+
 # ============================================================================ the law
 @hot
 def _elastic(lam, length, target):
@@ -480,9 +491,9 @@ def delta(idx, x, y, z, new, old, S, P):
               zero if flat else np.float32(cf[old, ZCM] / vf), np.int64(old))
         if Vo > 1:
             vm = np.float64(np.float32(Vo) - np.float32(1.0))
-            oa = (np.float32(_precalc(cf[old, XCM], Vo, np.float64(x), -1, dims[0]) / vm),
-                  np.float32(_precalc(cf[old, YCM], Vo, np.float64(y), -1, dims[1]) / vm),
-                  zero if flat else np.float32(_precalc(cf[old, ZCM], Vo, np.float64(z), -1, dims[2]) / vm),
+            oa = (np.float32(_centroid(P, cf[old, XCM], Vo, x, y, z, 0, -1, dims) / vm),
+                  np.float32(_centroid(P, cf[old, YCM], Vo, x, y, z, 1, -1, dims) / vm),
+                  zero if flat else np.float32(_centroid(P, cf[old, ZCM], Vo, x, y, z, 2, -1, dims) / vm),
                   np.int64(old))
         else:
             oa = ob
@@ -492,9 +503,9 @@ def delta(idx, x, y, z, new, old, S, P):
         nb = (np.float32(cf[new, XCM] / vf), np.float32(cf[new, YCM] / vf),
               zero if flat else np.float32(cf[new, ZCM] / vf), np.int64(new))
         vp = np.float64(np.float32(Vn) + np.float32(1.0))
-        na = (np.float32(_precalc(cf[new, XCM], Vn, np.float64(x), 1, dims[0]) / vp),
-              np.float32(_precalc(cf[new, YCM], Vn, np.float64(y), 1, dims[1]) / vp),
-              zero if flat else np.float32(_precalc(cf[new, ZCM], Vn, np.float64(z), 1, dims[2]) / vp),
+        na = (np.float32(_centroid(P, cf[new, XCM], Vn, x, y, z, 0, 1, dims) / vp),
+              np.float32(_centroid(P, cf[new, YCM], Vn, x, y, z, 1, 1, dims) / vp),
+              zero if flat else np.float32(_centroid(P, cf[new, ZCM], Vn, x, y, z, 2, 1, dims) / vp),
               np.int64(new))
     e = 0.0
     if has_o:
@@ -619,13 +630,17 @@ class FocalPointPlasticityTerm(Term):
         self.max_gain = int(np.clip(tabi[:, :, :, T_N], 0, None).sum(axis=(0, 2)).max(initial=0))
         potts = sim.model.potts
         dims = sim.lattice.dims
-        self.offsets = neighbor_offsets(params.neighbor_order, dims, sim.lattice.periodic_arr).astype(np.int64)
+        if getattr(sim, "hexagonal", False):     # per-class table (k, 6, 3): cpm/hex_lattice.py
+            self.offsets = sim.neighbor_offsets(params.neighbor_order)
+        else:
+            self.offsets = neighbor_offsets(params.neighbor_order, dims, sim.lattice.periodic_arr).astype(np.int64)
         self.flat, self.margin = flat_table(self.offsets, dims)
         test_mode = bool(potts.test_run or potts.test_output_generate)
         self.cfg = np.zeros(NCFG, dtype=np.int64)
         self.cfg[C_LOCAL] = 1 if params.local else 0
         self.cfg[C_SHUFFLE] = 0 if test_mode else 1
         self.cfg[C_LAW] = 1 if params.law_expression is not None else 0
+        self.cfg[C_HEX] = 1 if getattr(sim, "hexagonal", False) else 0
         self.code, self.consts, self.stack = _law_program(params)
         self.rng = fast_new((int(sim.seed) * 0x9E3779B97F4A7C15 + 0x46505020) & (2**64 - 1))
         self.st = np.zeros(NST, dtype=np.int64)

@@ -80,7 +80,7 @@ class SurfaceTerm(Term):
 
     def kernel(self, sim) -> TermKernel:
         p = self.params
-        g = np.array([p.target, p.lambda_, p.scale], dtype=np.float64)
+        g = np.array([p.target, p.lambda_, self._scale(sim)], dtype=np.float64)
         if p.mode == "global":
             P, fn = (g,), "delta_global"
         elif p.mode == "by_type":
@@ -94,12 +94,27 @@ class SurfaceTerm(Term):
         self.P = P
         return TermKernel(self.column, __name__, fn, P, trackers=frozenset({"surface"}), total=self.total, owner=self)
 
+    @staticmethod
+    def _hex_factor(sim) -> float:
+        """CompuCell3D's surfaceMF: 1 on the square lattice; on the hexagonal one each neighbour
+        pair counts sqrt(2 / (3 sqrt 3)) (2D) or the 3D factor (cpm/hex_lattice.py).  The tracker
+        keeps the integer pair count; the term prices count * surfaceMF."""
+        if not getattr(sim, "hexagonal", False):
+            return 1.0
+        from cpm.hex_lattice import multiplicative_factors
+        return multiplicative_factors(sim.lattice.dims)["surface"]
+
+    def _scale(self, sim) -> float:
+        """ScaleSurface, times surfaceMF on the hexagonal lattice (exactly ScaleSurface on the square one)."""
+        f = self._hex_factor(sim)
+        return self.params.scale if f == 1.0 else self.params.scale * f
+
     def total(self, sim) -> float:
         lat = sim.lattice
         ncap = sim.cells.capacity
         Sarr = surfaces_from_lattice(lat.field, lat.dims, lat.periodic_arr, sim.surface_offsets, ncap)
         ids = sim.cells.created_ids()   # dead cells count with V = S = 0 (CompuCell3D's ΔE for a vanishing cell)
-        Sv = Sarr[ids].astype(np.float64) * self.params.scale
+        Sv = Sarr[ids].astype(np.float64) * self._scale(sim)
         types = sim.cells.ci[ids, TYPE]
         p = self.params
         if p.mode == "global":

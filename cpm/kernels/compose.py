@@ -229,6 +229,7 @@ def _header(rng: str) -> list[str]:
         "from numpy import int64",
         "from cpm.cells import *",
         "from cpm.neighbors import neighbor_index, interior",
+        "from cpm.site_offsets import offset_at, flat_at, rev_at, hex_position",
         "from cpm.trackers.center_of_mass import com_gain, com_lose",
         "from cpm.trackers.inertia import inertia_change",
         "from cpm.trackers.surface import surface_change",
@@ -335,22 +336,26 @@ def _set_pixel_lines(trackers, sampler: str, after_lines: list[str]) -> list[str
               "    dsn = 0",
               "    dso = 0"]
     b += block("surface", ["dsn, dso = surface_change(idx, x, y, z, new, old, S)"])
+    px, py, pz = "x", "y", "z"
+    if trackers is not None and "hex" in trackers:     # hexagonal lattice: CompuCell3D's site positions
+        b += block("com", ["hx, hy, hz = hex_position(x, y, z)"])
+        px, py, pz = "hx", "hy", "hz"
     b += ["    field[idx] = new",
           "    if new != 0:",
           "        ci[new, VOLUME] += 1"]
     b += block("surface", ["ci[new, SURFACE] += dsn"], "        ")
     b += block("com", ["vn = ci[new, VOLUME]",
-                       "com_gain(cf, new, XCM, x, vn, nx, per[0])",
-                       "com_gain(cf, new, YCM, y, vn, ny, per[1])",
-                       "com_gain(cf, new, ZCM, z, vn, nz, per[2])"], "        ")
+                       f"com_gain(cf, new, XCM, {px}, vn, nx, per[0])",
+                       f"com_gain(cf, new, YCM, {py}, vn, ny, per[1])",
+                       f"com_gain(cf, new, ZCM, {pz}, vn, nz, per[2])"], "        ")
     b += block("inertia", ["inertia_change(ci, new, x, y, z, 1)"], "        ")
     b += ["    if old != 0:",
           "        ci[old, VOLUME] -= 1"]
     b += block("surface", ["ci[old, SURFACE] += dso"], "        ")
     b += block("com", ["vo = ci[old, VOLUME]",
-                       "com_lose(cf, old, XCM, x, vo, nx, per[0])",
-                       "com_lose(cf, old, YCM, y, vo, ny, per[1])",
-                       "com_lose(cf, old, ZCM, z, vo, nz, per[2])"], "        ")
+                       f"com_lose(cf, old, XCM, {px}, vo, nx, per[0])",
+                       f"com_lose(cf, old, YCM, {py}, vo, ny, per[1])",
+                       f"com_lose(cf, old, ZCM, {pz}, vo, nz, per[2])"], "        ")
     b += block("inertia", ["inertia_change(ci, old, x, y, z, -1)"], "        ")
     if sampler == "boundary":
         b += ["    boundary_update(idx, x, y, z, S)"]
@@ -528,16 +533,16 @@ def sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
 
 @_jit
 def sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):
-    _sweeps_boundary(n_mcs, mcs0, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
-                     unmanaged(out), unmanaged(stats))
+    return _sweeps_boundary(n_mcs, mcs0, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
+                            unmanaged(out), unmanaged(stats))
 
 @_jit
 def set_pixels(indices, new, S, TP):
-    _set_pixels(unmanaged(indices), new, _detach_S(S), _detach_TP(TP))
+    return _set_pixels(unmanaged(indices), new, _detach_S(S), _detach_TP(TP))
 
 @_jit
 def rebuild_boundary(S):
-    _rebuild_boundary(_detach_S(S))
+    return _rebuild_boundary(_detach_S(S))
 
 @_jit
 def evaluate(tgt, src, new, old, S, TP, A, out):
@@ -603,7 +608,7 @@ def _fingerprint(modules) -> str:
     h.update(os.environ.get("CPM_INLINE_TERMS", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
             "cpm.trackers.inertia", "cpm.trackers.surface", "cpm.kernels.metropolis", "cpm.kernels.compose",
-            "cpm.kernels.rawarray", "cpm.kernels.state"}
+            "cpm.kernels.rawarray", "cpm.kernels.state", "cpm.site_offsets"}
     for m in modules:
         _jit_deps(getattr(m, "module", m), deps)
     for d in sorted(deps):

@@ -30,7 +30,7 @@ temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
 # delta_energy, constraint_energy, has_constraint, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric_lq, log1p,
-# neighbor_index, interior, exp, inf, TYPE, FLUCT, and the slot names of cpm.kernels.state
+# neighbor_index, interior, offset_at, flat_at, rev_at, exp, inf, TYPE, FLUCT, and the slot names of cpm.kernels.state
 # (the generated header imports all of them; numba reads each as a compile-time constant).
 
 
@@ -87,10 +87,10 @@ def acceptance(dE, T, A):
 def copy_target(x, y, z, k, S):
     """(flat index, x, y, z) of the k-th copy neighbour of (x, y, z); index -1 outside a NoFlux axis."""
     dims = S[DIMS]
-    off = S[COPY_OFF]
-    tx = x + off[k, 0]
-    ty = y + off[k, 1]
-    tz = z + off[k, 2]
+    dx, dy, dz = offset_at(S[COPY_OFF], k, y, z)     # square or hexagonal table (cpm.site_offsets)
+    tx = x + dx
+    ty = y + dy
+    tz = z + dz
     nx = dims[0]
     ny = dims[1]
     per = S[PERIODIC]
@@ -315,7 +315,8 @@ def _rebuild_boundary(S):
         for k in range(nk):
             e = idx * nk + k
             pos[e] = -1
-            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], nx, ny, nz, per[0], per[1], per[2])
+            dx, dy, dz = offset_at(off, k, y, z)
+            q = neighbor_index(x, y, z, dx, dy, dz, nx, ny, nz, per[0], per[1], per[2])
             if q >= 0 and pair_active(idx, q, S):
                 pos[e] = nb
                 blist[nb] = e
@@ -334,14 +335,14 @@ def boundary_update(idx, x, y, z, S):
     inner = interior(x, y, z, S[COPY_MARGIN], dims)
     for k in range(nk):
         if inner:
-            q = idx + flat[k]
+            q = idx + flat_at(flat, k, y, z)
         else:
-            q = neighbor_index(x, y, z, off[k, 0], off[k, 1], off[k, 2], dims[0], dims[1], dims[2],
-                               per[0], per[1], per[2])
+            dx, dy, dz = offset_at(off, k, y, z)
+            q = neighbor_index(x, y, z, dx, dy, dz, dims[0], dims[1], dims[2], per[0], per[1], per[2])
             if q < 0:
                 continue
         pair_membership(idx * nk + k, pair_active(idx, q, S), S)
-        pair_membership(q * nk + rev[k], pair_active(q, idx, S), S)
+        pair_membership(q * nk + rev_at(rev, k, y, z), pair_active(q, idx, S), S)
 
 
 def pair_membership(e, active, S):

@@ -53,7 +53,7 @@ class PottsSpec:
     test_run: bool = False
     debug_output_frequency: int = 0
     source: Source = field(default_factory=Source)
-    lattice_type: str = "Square"               # LatticeType (only Square is implemented)
+    lattice_type: str = "Square"               # LatticeType: Square or Hexagonal (cpm/hex_lattice.py)
     # <CustomAcceptanceFunction>: the acceptance probability as a muParser expression in T and
     # DeltaE replacing Boltzmann's (cpm/energy/custom_acceptance.py); None: AcceptanceFunctionName's
     custom_acceptance: Optional["CustomAcceptanceSpec"] = None

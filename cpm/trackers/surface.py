@@ -17,6 +17,7 @@ from numba import njit
 from cpm.kernels.jit import OPTIONS
 from cpm.kernels.state import DIMS, FIELD, PERIODIC, SURF_FLAT, SURF_MARGIN, SURF_OFF
 from cpm.neighbors import interior, neighbor_index
+from cpm.site_offsets import flat_at, offset_at
 
 
 @njit(inline="always", **OPTIONS)
@@ -33,10 +34,10 @@ def surface_change(idx, x, y, z, new, old, S):
     dso = 0
     for k in range(so.shape[0]):
         if inner:
-            q = idx + sf[k]
+            q = idx + flat_at(sf, k, y, z)
         else:
-            q = neighbor_index(x, y, z, so[k, 0], so[k, 1], so[k, 2], dims[0], dims[1], dims[2],
-                               per[0], per[1], per[2])
+            dx, dy, dz = offset_at(so, k, y, z)     # square or hexagonal table (cpm.site_offsets)
+            q = neighbor_index(x, y, z, dx, dy, dz, dims[0], dims[1], dims[2], per[0], per[1], per[2])
             if q < 0:
                 continue
         s = field[q]
