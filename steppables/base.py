@@ -570,6 +570,15 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
 
     getElasticityDataList = get_elasticity_data_list
 
+    def get_plasticity_data_list(self, cell):
+        """The cell's PlasticityTracker entries (live PlasticityTrackerData views), None without the tracker."""
+        if self.plasticity_tracker_plugin:
+            from .facades.plasticity import PlasticityDataList
+            return PlasticityDataList(self.plasticity_tracker_plugin, cell)
+        return None
+
+    getPlasticityDataList = get_plasticity_data_list
+
     def get_focal_point_plasticity_neighbor_list(self, cell):
         lst = self.get_focal_point_plasticity_data_list(cell)
         return [] if lst is None else [d.neighborAddress for d in lst]
@@ -864,10 +873,8 @@ _NOT_SUPPORTED = {
     "merge_cells": "merge_cells",
     "cell_velocity": "cell velocities",
     "get_energy_calculations": "energy calculation records",
-    "get_plasticity_data_list": "the PlasticityTracker plugin",
     "get_copy_of_cell_boundary_pixels": "boundary pixel copies",
     "getCopyOfCellBoundaryPixels": "boundary pixel copies",
-    "getPlasticityDataList": "the PlasticityTracker plugin",
     "hex2Cartesian": "hexagonal lattices", "cartesian2Hex": "hexagonal lattices",
     "hex2CartesianPython": "hexagonal lattices", "hex_2_cartesian_python": "hexagonal lattices",
     "copy_cell_attribute_field_values_to": "extra visualisation fields",

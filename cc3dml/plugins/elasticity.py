@@ -22,17 +22,19 @@ from cpm.model.plugins.elasticity import ElasticityParams, ElasticityTrackerPara
 from .base import ElementParser
 
 
-def parse_tracker(el, ctx, name, params):
-    """IncludeType names (CompuCell3D: a std::set of names, each resolved with getTypeId) and
-    ManualInitialization, into ``params`` (its include_types / manual fields)."""
-    ctx.check_children(el, ("IncludeType", "ManualInitialization"), f"the {name} plugin")
+def parse_tracker(el, ctx, name, params, manual=True):
+    """IncludeType names (CompuCell3D: a std::set of names, each resolved with getTypeId) and, when
+    the tracker reads it, ManualInitialization, into ``params`` (include_types / manual)."""
+    ctx.check_children(el, ("IncludeType", "ManualInitialization") if manual else ("IncludeType",),
+                       f"the {name} plugin")
     ids = []
     for e in ctx.children(el, "IncludeType"):
         t = ctx.type_id(e, ctx.text(e).strip(), f"{name} IncludeType")
         if t is not None and t not in ids:
             ids.append(t)
     params.include_types = tuple(sorted(ids))
-    params.manual = ctx.first(el, "ManualInitialization") is not None
+    if manual:
+        params.manual = ctx.first(el, "ManualInitialization") is not None
     return params
 
 

@@ -22,9 +22,6 @@ NOT_IMPLEMENTED_PLUGINS: dict[str, str] = {
     "Mitosis": "Mitosis",
     "MitosisSimple": "MitosisSimple",
     "OrientedGrowth2": "OrientedGrowth2",
-    "Plasticity": "Plasticity",
-    "PlasticityEnergy": "Plasticity",
-    "PlasticityTracker": "PlasticityTracker",
     "Polarization23": "Polarization23",
     "SecretionLocalFlex": "SecretionLocalFlex",
 }

@@ -43,9 +43,10 @@ CompuCell3D's quirk, kept: in new's loop the entry for old is not recomputed ("a
 account") but is still added, with the lBefore and ΔL left from the previous entry evaluated
 (0 before any).  So when new and old are linked ΔE ≠ E(after) − E(before).
 
-After a copy that leaves ``old`` with no pixels, old is removed from its neighbours' lists and its
-own list cleared (CompuCell3D does the first only for an old cell of an included type and leaves
-a dangling pointer otherwise; cpm removes it in every case).
+After a copy that leaves ``old`` with no pixels, old is removed from every list and its own list
+cleared (CompuCell3D's ElasticityTracker removes it from the lists of the cells old lists, only
+for an old cell of an included type, and PlasticityTracker not at all, leaving dangling pointers;
+cpm removes it in every case).
 """
 from __future__ import annotations
 
@@ -170,8 +171,11 @@ def track(idx, x, y, z, new, old, S, P):
                                 nb, lam, tgt, mxl, cnt)
         st[ST_DONE] = 1
     if old != 0 and ci[old, VOLUME] == 0:
-        for k in range(cnt[old]):
-            remove(nb, lam, tgt, mxl, cnt, nb[old, k], old)
+        # every list holding old (Plasticity's lists need not be symmetric): a pass over the rows,
+        # once per vanished cell
+        for c in range(1, cnt.shape[0]):
+            if cnt[c] > 0 and c != old:
+                remove(nb, lam, tgt, mxl, cnt, c, old)
         for k in range(cnt[old]):
             nb[old, k] = -1
         cnt[old] = 0

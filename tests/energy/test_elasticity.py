@@ -1,16 +1,8 @@
 """Elasticity and its ElasticityTracker (cpm/energy/elasticity.py, cpm/energy/pair_links.py).
 
 * ΔE = E(after) − E(before) with E = Σ_pairs λ(L − L0)² from the tracked COMs, in 2D and 3D,
-  NoFlux and periodic, global and <Local/> parameters, on attempts where CompuCell3D's formula is
-  that difference: the two cells of the copy are not linked and the gaining cell has more than
-  one pixel.  Where they are linked, CompuCell3D adds old's entry in new's list again with the
-  distances left from the previous entry (pair_links module doc); those attempts are checked
-  against that rule, evaluated here in double precision.
-* Tolerance: the kernel works in float32 as CompuCell3D (COMs, lengths, the sum).  A float32
-  coordinate below D (the largest lattice side) is off by at most D·2⁻²⁴, so a length or length
-  change by at most 4·D·2⁻²⁴ ≈ 2.4e-7·D and each link's term λΔL(2(L − L0) + ΔL) by
-  λ(2|L − L0| + |ΔL| + 1)·2.4e-7·D; the float32 sum adds 2⁻²³ of the running |sum| per term.
-  The bound used is 4 times the sum of these.
+  NoFlux and periodic, global and <Local/> parameters (tests/energy/pair_links_check.py: where
+  CompuCell3D's formula is not that difference, its own rule; the float32 tolerance).
 * The tracker: the first write once a sweep has begun links exactly the first-order touching pairs
   of included types on the lattice after that write; a cell losing its last pixel leaves its
   neighbours' lists; the Python facade edits and reads the same entries.
@@ -18,20 +10,18 @@
 import numpy as np
 import pytest
 
-from cpm.cells import TYPE, VOLUME, XCM
-from cpm.energy.focal_point_plasticity import dist_inv
-from cpm.energy.pair_links import G_LAM, G_MAX, G_TGT
+from cpm.cells import TYPE
 from cpm.model.plugins.elasticity import ElasticityParams, ElasticityTrackerParams
 from cpm.model.spec import PluginSpec
 from cpm.neighbors import offsets
 from cpm.simulation import Simulation
-from tests.helpers import fill_random_cells, make_model, random_copy, volume
+from tests.energy.pair_links_check import check
+from tests.helpers import fill_random_cells, make_model, volume
 
 GEOMS = [((16, 15, 1), ("NoFlux",) * 3), ((16, 15, 1), ("Periodic", "Periodic", "NoFlux")),
          ((9, 8, 7), ("NoFlux",) * 3), ((9, 8, 7), ("Periodic", "NoFlux", "Periodic"))]
 GEOM_IDS = ["2D-NoFlux", "2D-periodic", "3D-NoFlux", "3D-periodic"]
 LAM, L0 = 7.5, 3.0
-EPS32 = 2.0 ** -24
 
 
 def _sim(dims, bnd, local=False, include=(1, 2), seed=5):
@@ -46,89 +36,8 @@ def _sim(dims, bnd, local=False, include=(1, 2), seed=5):
     return sim, term, col
 
 
-def _com(sim, c):
-    v = float(sim.cells.ci[c, VOLUME])
-    return sim.cells.cf[c, XCM:XCM + 3] / v
-
-
-def _length(sim, a, b):
-    pa, pb = _com(sim, a), _com(sim, b)
-    return float(dist_inv(pa[0], pa[1], pa[2], pb[0], pb[1], pb[2], sim.lattice.dims_arr, sim.lattice.periodic_arr))
-
-
-def _params(links, c, k):
-    if links.cfg[0]:
-        return float(links.lam[c, k]), float(links.tgt[c, k]), float(links.mxl[c, k])
-    return float(links.gl[G_LAM]), float(links.gl[G_TGT]), float(links.gl[G_MAX])
-
-
-def _quirk_reference(sim, links, tgt, new, old):
-    """CompuCell3D's loop (double precision) for a copy between two linked cells: old's entries,
-    new's entries with old's entry re-using the previous entry's (lBefore, ΔL).  Returns
-    (ΔE, tolerance scale)."""
-    field = sim.lattice.field
-    before = {c: _length(sim, *c) for c in [(old, n) for n in links.entries(old)] + [(new, n) for n in links.entries(new)]}
-    sim.set_pixels([tgt], new)
-    after = {c: _length(sim, *c) for c in before}
-    sim.set_pixels([tgt], old)
-    assert int(field[tgt]) == old
-    e, scale = 0.0, 0.0
-    lb = dl = 0.0
-    for owner, vol in ((old, int(sim.cells.ci[old, VOLUME])), (new, int(sim.cells.ci[new, VOLUME]))):
-        for k, n in enumerate(links.entries(owner)):
-            if not (owner == new and n == old):
-                lb = before[(owner, n)]
-                dl = after[(owner, n)] - lb
-            lam, l0, mx = _params(links, owner, k)
-            if lb < mx:
-                t = lam * dl * (2 * (lb - l0) + dl) if vol > 1 else -lam * (lb - l0) ** 2
-                e += t
-                scale += lam * (2 * abs(lb - l0) + abs(dl) + 1) + abs(e)
-    return e, scale
-
-
-def _check(sim, term, col, n=160, seed=11):
-    rs = np.random.RandomState(seed)
-    links = term.links
-    D = float(max(sim.lattice.dims))
-    plain = quirk = 0
-    while plain + quirk < n:
-        c = random_copy(sim, rs)
-        if c is None:
-            continue
-        src, tgt = c
-        new, old = int(sim.lattice.field[src]), int(sim.lattice.field[tgt])
-        if new == old:
-            continue
-        linked = new != 0 and old != 0 and links.position(old, new) >= 0
-        if new != 0 and sim.cells.ci[new, VOLUME] <= 1:
-            continue                     # CompuCell3D's V <= 1 test on the gaining cell (pair_links doc)
-        if linked and sim.cells.ci[old, VOLUME] <= 1:
-            continue                     # (undoing it would need the vanished cell back)
-        _, per_term = sim.delta_energy(tgt, new)
-        got = float(per_term[col])
-        if linked and sim.cells.ci[old, VOLUME] > 1:
-            expect, scale = _quirk_reference(sim, links, tgt, new, old)
-            tol = 4 * 2.4e-7 * D * scale
-            assert got == pytest.approx(expect, abs=tol), ("linked", tgt, new, old)
-            quirk += 1
-            if rs.rand() < 0.5 and sim.cells.ci[old, VOLUME] > 1:
-                sim.set_pixels([tgt], new)
-            continue
-        scale = 0.0
-        for owner in (old, new):
-            for k, nb in enumerate(links.entries(owner) if owner else []):
-                lam, l0, _ = _params(links, owner, k)
-                scale += lam * (2 * abs(_length(sim, owner, nb) - l0) + 2)
-        e0 = term.total(sim)
-        sim.set_pixels([tgt], new)
-        e1 = term.total(sim)
-        tol = 4 * (2.4e-7 * D * scale + 2.0 ** -23 * (abs(e0) + abs(e1)))
-        assert got == pytest.approx(e1 - e0, abs=tol), ("plain", tgt, new, old)
-        plain += 1
-        if rs.rand() < 0.5 and (old == 0 or sim.cells.ci[old, VOLUME] > 0):
-            sim.set_pixels([tgt], old)   # undo half of them: the state wanders, cells keep their size
-    return plain, quirk
+def _check(sim, term, col):
+    return check(sim, term, col)
 
 
 def _scan(sim):
@@ -171,8 +80,8 @@ def test_delta_matches_total_difference_global(geom):
     sim, term, col = _sim(*GEOMS[geom])
     sim.sweep()                          # the first accepted copy links the touching cells
     assert term.links.cnt.sum() > 10
-    plain, quirk = _check(sim, term, col)
-    assert plain >= 60 and quirk >= 5, (plain, quirk)
+    plain, quirk, ill = _check(sim, term, col)
+    assert plain >= 60 and quirk >= 5 and ill <= 40, (plain, quirk, ill)
 
 
 @pytest.mark.parametrize("geom", [0, 2], ids=["2D", "3D"])
@@ -189,8 +98,8 @@ def test_delta_matches_total_difference_local(geom):
                 links.lam[c, k], links.tgt[c, k] = lam, l0
                 j = links.position(n, c)
                 links.lam[n, j], links.tgt[n, j] = lam, l0
-    plain, quirk = _check(sim, term, col)
-    assert plain >= 60 and quirk >= 5, (plain, quirk)
+    plain, quirk, ill = _check(sim, term, col)
+    assert plain >= 60 and quirk >= 5 and ill <= 40, (plain, quirk, ill)
 
 
 @pytest.mark.parametrize("geom", [0, 3], ids=["2D", "3D-periodic"])
