@@ -45,6 +45,8 @@ class _LinksTerm(Term):
     energy = True
 
     def __init__(self, sim, tracker_params, params):
+        if getattr(sim, "hexagonal", False):
+            raise NotImplementedError("Elasticity / ElasticityTracker on the hexagonal lattice is not implemented yet")
         self.sim = sim
         inc = tracker_params.include_types if tracker_params is not None else ()
         manual = bool(tracker_params.manual) if tracker_params is not None else False
