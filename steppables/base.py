@@ -491,8 +491,17 @@ class SteppableBasePy(SteppablePy, SBMLSolverHelper):      # SBML methods: stepp
     @property
     def field(self):
         """The chemical fields by name (``self.field.FGF``: a numpy view, see steppables.chemfields)."""
+        over = self.__dict__.get("_field_override")
+        if over is not None:
+            return over
         from .chemfields import FieldFetcher
         return FieldFetcher(self._need_session("field"))
+
+    @field.setter
+    def field(self, value):
+        # CompuCell3D's self.field is a plain attribute a steppable may replace (SecretionSteadyState's
+        # self.field = CompuCell.getConcentrationField(...))
+        self.__dict__["_field_override"] = value
 
     raw_field = field
 

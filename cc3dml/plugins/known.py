@@ -41,8 +41,6 @@ NOT_IMPLEMENTED_STEPPABLES: dict[str, str] = {
     "PIFDumper": "PIFDumper",
     "ReactionDiffusionSolverFE_OpenCL_Implicit": "ReactionDiffusionSolverFE_OpenCL_Implicit",
     "ReactionDiffusionSolverFE_SavHog": "ReactionDiffusionSolverFE_SavHog",
-    "SteadyStateDiffusionSolver": "SteadyStateDiffusionSolver",
-    "SteadyStateDiffusionSolver2D": "SteadyStateDiffusionSolver2D",
 }
 
 # Plugins CompuCell3D loads in a plugin's init (``pluginManager.get`` in its ``init``), for
