@@ -187,13 +187,13 @@ class Simulation:
         self._choose_kernels()
         self.TP = tuple(tk.params for tk in self.term_kernels)
         self.term_out = np.zeros(max(len(self.term_kernels), 1), dtype=np.float64)
-        # boundary sampler: the set of active (site, neighbour) pairs.  Empty is exact for an
-        # all-Medium lattice; from then on set_pixel keeps it (rebuild after loading a state
-        # or changing which cells are frozen).
-        n = self.lattice.n_sites * len(self.copy_offsets) if self.sampler == "boundary" else 1
-        idx_t = np.int32 if n < 2 ** 31 - 1 else np.int64
-        self._bnd = (_reverse_offsets(self.copy_offsets), np.full(n, -1, dtype=idx_t),   # rev: (k,) or (k, 6) hex
-                     np.zeros(n, dtype=idx_t), np.zeros(1, dtype=np.int64))
+        # boundary sampler: the set of active (site, neighbour) pairs, in memory proportional to
+        # the boundary (cpm/kernels/pairset.py).  Empty is exact for an all-Medium lattice; from
+        # then on set_pixel keeps it (rebuild after loading a state or changing which cells are
+        # frozen).  Kernels that run out of room return; the callers below grow it and resume.
+        from cpm.kernels.pairset import PairSet
+        self._rev_k = _reverse_offsets(self.copy_offsets)     # (k,) square, (k, 6) hexagonal
+        self._bnd = PairSet(self.lattice.n_sites, len(self.copy_offsets), self.sampler == "boundary")
         self.setup_seconds = time.perf_counter() - t0
         self.compile_seconds = 0.0
         self._warm = False
@@ -253,7 +253,7 @@ class Simulation:
         ci, cf, cp = self.cells.arrays()
         b = self._bnd
         return (lat.field, lat.dims_arr, lat.periodic_arr, ci, cf, cp, self.copy_offsets, self.frozen,
-                b[0], b[1], b[2], b[3], self.surface_offsets) + self._flat
+                self._rev_k, b.rows, b.plist, b.count, self.surface_offsets) + self._flat + (b.site_row,)
 
     @property
     def A(self):
@@ -272,7 +272,10 @@ class Simulation:
         """Recompute the boundary sampler's active pairs (after a change of cell types that
         changes which cells are frozen, or after loading a lattice by other means)."""
         if self.sampler == "boundary":
-            self.K.rebuild_boundary(self.S)
+            pairs, sites = self.K.rebuild_boundary(self.S)
+            if pairs > self._bnd.plist.shape[0] or sites > self._bnd.rows.shape[0]:
+                self._bnd.grow(pairs, sites)
+                self.K.rebuild_boundary(self.S)
 
     def refresh_params(self):
         """Re-read term parameter tuples (after a term replaced one of its arrays).  The
@@ -331,7 +334,10 @@ class Simulation:
         idx = np.ascontiguousarray(np.asarray(indices, dtype=np.int64).ravel())
         if cell_id != 0 and not self.cells.is_alive(cell_id):
             raise ValueError(f"cell {cell_id} does not exist")
-        self.K.set_pixels(idx, np.int32(cell_id), self.S, self.TP)
+        done = self.K.set_pixels(idx, np.int32(cell_id), self.S, self.TP)
+        while done < len(idx):                   # the boundary sampler's pair set needs room
+            self._bnd.grow()
+            done += self.K.set_pixels(idx[done:], np.int32(cell_id), self.S, self.TP)
 
     # ------------------------------------------------------------------ initializers
     def initialize(self):
@@ -368,7 +374,10 @@ class Simulation:
                 self.K.sweep_exact(self.n_attempts, 0, S, TP, A, self.rng_state, self.term_out,
                                    _NO_TRACE, st)
         else:
-            self.K.sweep_boundary(self.n_attempts, S, TP, A, self.rng_state, self.term_out, st)
+            left = self.K.sweep_boundary(self.n_attempts, S, TP, A, self.rng_state, self.term_out, st)
+            while left >= 0:                     # paused: the pair set needs room
+                self._bnd.grow()
+                left = self.K.sweep_boundary(left, self.S, TP, A, self.rng_state, self.term_out, st)
         self.sweep_seconds += time.perf_counter() - t0
         out = SweepStats(int(st[0]), int(st[1]), self.n_attempts, int(st[3]))
         self.stats.accepted += out.accepted
@@ -405,7 +414,11 @@ class Simulation:
             self.K.sweeps_exact(n_mcs, mcs0, self.n_attempts, S, TP, A, self.rng_state, self.term_out,
                                 _NO_TRACE, st)
         else:
-            self.K.sweeps_boundary(n_mcs, mcs0, self.n_attempts, S, TP, A, self.rng_state, self.term_out, st)
+            done = self.K.sweeps_boundary(n_mcs, mcs0, self.n_attempts, S, TP, A, self.rng_state, self.term_out, st)
+            while done < n_mcs:                  # paused mid-MCS: the pair set needs room
+                self._bnd.grow()
+                done += self.K.sweeps_boundary(n_mcs - done, mcs0 + done, self.n_attempts, self.S, TP, A,
+                                               self.rng_state, self.term_out, st)
         self.sweep_seconds += time.perf_counter() - t0
         self.mcs = mcs0 + n_mcs - 1
         out = SweepStats(int(st[0]), int(st[1]), self.n_attempts * n_mcs, int(st[3]))
@@ -436,7 +449,10 @@ class Simulation:
             else:
                 self.K.sweep_exact(stop, start, S, TP, A, self.rng_state, self.term_out, _NO_TRACE, st)
             return
-        self.K.sweep_boundary(stop - start, S, TP, A, self.rng_state, self.term_out, st)
+        left = self.K.sweep_boundary(stop - start, S, TP, A, self.rng_state, self.term_out, st)
+        while left >= 0:                     # paused: the pair set needs room
+            self._bnd.grow()
+            left = self.K.sweep_boundary(left, self.S, TP, A, self.rng_state, self.term_out, st)
 
     # ------------------------------------------------------------------ trace output
     def start_trace(self, path):

@@ -217,5 +217,5 @@ def replay(sim, trace: Trace, energy_tol: dict[str, float] | None = None,
             if stop_at_first:
                 return res
         if row[7] != 0.0:
-            K.set_pixels(np.array([tgt], dtype=np.int64), np.int32(new), S, TP)
+            sim.set_pixels([tgt], new)       # grows the boundary sampler's pair set when needed
     return res

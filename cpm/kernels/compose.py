@@ -234,6 +234,7 @@ def _header(rng: str) -> list[str]:
         "from cpm.trackers.inertia import inertia_change",
         "from cpm.trackers.surface import surface_change",
         "from cpm.kernels.jit import unmanaged",
+        "from cpm.kernels.pairset import has_room, set_pair",
         "from cpm.kernels.state import " + ", ".join(state.NAMES),
     ]
     if rng == EXACT_STREAMS:
@@ -608,7 +609,7 @@ def _fingerprint(modules) -> str:
     h.update(os.environ.get("CPM_INLINE_TERMS", "").encode())
     deps = {"cpm.cells", "cpm.neighbors", "cpm.rng", "cpm.trackers.center_of_mass", "cpm.kernels.jit",
             "cpm.trackers.inertia", "cpm.trackers.surface", "cpm.kernels.metropolis", "cpm.kernels.compose",
-            "cpm.kernels.rawarray", "cpm.kernels.state", "cpm.site_offsets"}
+            "cpm.kernels.rawarray", "cpm.kernels.state", "cpm.kernels.pairset", "cpm.site_offsets"}
     for m in modules:
         _jit_deps(getattr(m, "module", m), deps)
     for d in sorted(deps):

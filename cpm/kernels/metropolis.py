@@ -30,7 +30,8 @@ temp_by_type float64[types], < 0 where not given).
 """
 # Names defined by the generated module (listed so linters and readers see them):
 # delta_energy, constraint_energy, has_constraint, set_pixel, set_pixel_at, rng_integer, rng_ratio, rng_geometric_lq, log1p,
-# neighbor_index, interior, offset_at, flat_at, rev_at, exp, inf, TYPE, FLUCT, and the slot names of cpm.kernels.state
+# neighbor_index, interior, offset_at, flat_at, rev_at, exp, inf, TYPE, FLUCT, has_room, set_pair (cpm.kernels.pairset), and the
+# slot names of cpm.kernels.state
 # (the generated header imports all of them; numba reads each as a compile-time constant).
 
 
@@ -208,11 +209,15 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     p = |E| / (N·nk), and that pair is uniform over E.  Memorylessness lets p be
     recomputed after every copy.  Same Markov chain in distribution as ``sweep_exact``.
     stats: int64[4] += (accepted, energy evaluations, 0, active attempts).
+    Returns -1 when the MCS is done, or the attempts still to do when the pair set
+    (cpm/kernels/pairset.py) has no room for one more write: the caller grows it and calls
+    again with that number, which continues the same chain (the pause comes before any draw).
     """
     field = S[FIELD]
     nk = S[COPY_OFF].shape[0]
     blist = S[PAIR_LIST]
     bsize = S[PAIR_COUNT]
+    rows = S[PAIR_POS]
     n_pairs = field.shape[0] * nk
     nx = S[DIMS][0]
     ny = S[DIMS][1]
@@ -222,6 +227,8 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     p = 0.0
     lq = 0.0
     while True:
+        if not has_room(blist, rows, bsize, nk):
+            return remaining
         nb = bsize[0]
         if nb == 0:
             break
@@ -253,7 +260,7 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
         if ok:
             set_pixel_at(tgt, tx, ty, tz, new, S, TP)
             stats[0] += 1
-    return n_attempts
+    return -1
 
 
 def _sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
@@ -266,16 +273,34 @@ def _sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
 
 
 def _sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):
-    """``n_mcs`` consecutive MCS of the boundary sampler in one call (see ``_sweeps_exact``)."""
+    """``n_mcs`` consecutive MCS of the boundary sampler in one call (see ``_sweeps_exact``).
+    Returns how many MCS were completed: fewer than ``n_mcs`` when the pair set needed room,
+    the attempts left of the MCS in progress then kept in PAIR_COUNT[4] (the next call
+    resumes it without running its MCS hooks again)."""
+    cnt = S[PAIR_COUNT]
     for m in range(n_mcs):
-        mcs_hooks(mcs0 + m, S, TP)
-        _sweep_boundary(n_attempts, S, TP, A, rng, out, stats)
+        left = cnt[4]
+        if left < 0:
+            mcs_hooks(mcs0 + m, S, TP)
+            left = n_attempts
+        cnt[4] = -1
+        left = _sweep_boundary(left, S, TP, A, rng, out, stats)
+        if left >= 0:
+            cnt[4] = left
+            return m
+    return n_mcs
 
 
 def _set_pixels(indices, new, S, TP):
-    """Python-side writes (initializers, steppables): the same write path as the sampler."""
+    """Python-side writes (initializers, steppables): the same write path as the sampler.
+    Returns how many were written: fewer than all when the pair set needs room (grow, then
+    write the rest)."""
+    nk = S[COPY_OFF].shape[0]
     for i in range(indices.shape[0]):
+        if not has_room(S[PAIR_LIST], S[PAIR_POS], S[PAIR_COUNT], nk):
+            return i
         set_pixel(indices[i], new, S, TP)
+    return indices.shape[0]
 
 
 def pair_active(src, tgt, S):
@@ -295,33 +320,55 @@ def pair_active(src, tgt, S):
 
 
 def _rebuild_boundary(S):
-    """Recompute the active-pair set from scratch (after loading a state or changing types)."""
+    """Recompute the active-pair set from scratch (after loading a state or changing types),
+    in the order of the sites and offsets.  Returns (active pairs, boundary sites) of the
+    lattice; the set is rebuilt only when they fit its arrays (else: grow and call again)."""
     field = S[FIELD]
     off = S[COPY_OFF]
     dims = S[DIMS]
     per = S[PERIODIC]
-    pos = S[PAIR_POS]
+    rows = S[PAIR_POS]
     blist = S[PAIR_LIST]
-    bsize = S[PAIR_COUNT]
+    site_row = S[PAIR_ROW_OF]
+    cnt = S[PAIR_COUNT]
     nx = dims[0]
     ny = dims[1]
     nz = dims[2]
     nk = off.shape[0]
-    nb = 0
-    for idx in range(field.shape[0]):
-        x = idx % nx
-        y = (idx // nx) % ny
-        z = idx // (nx * ny)
-        for k in range(nk):
-            e = idx * nk + k
-            pos[e] = -1
-            dx, dy, dz = offset_at(off, k, y, z)
-            q = neighbor_index(x, y, z, dx, dy, dz, nx, ny, nz, per[0], per[1], per[2])
-            if q >= 0 and pair_active(idx, q, S):
-                pos[e] = nb
-                blist[nb] = e
-                nb += 1
-    bsize[0] = nb
+    for fill in range(2):
+        nb = 0
+        nsites = 0
+        for idx in range(field.shape[0]):
+            x = idx % nx
+            y = (idx // nx) % ny
+            z = idx // (nx * ny)
+            here = 0
+            for k in range(nk):
+                dx, dy, dz = offset_at(off, k, y, z)
+                q = neighbor_index(x, y, z, dx, dy, dz, nx, ny, nz, per[0], per[1], per[2])
+                if q >= 0 and pair_active(idx, q, S):
+                    if fill == 1:
+                        set_pair(idx, k, nk, True, blist, rows, site_row, cnt)
+                    here += 1
+            nb += here
+            if here > 0:
+                nsites += 1
+        if fill == 1 or nb > blist.shape[0] or (cnt[5] == 0 and nsites > rows.shape[0]):
+            return nb, nsites
+        if cnt[5] != 0:            # dense: every site keeps its row, emptied
+            for r in range(rows.shape[0]):
+                for j in range(nk):
+                    rows[r, j] = -1
+                rows[r, nk + 1] = 0
+        else:
+            for h in range(site_row.shape[0]):
+                site_row[h] = -1
+            cnt[1] = 0
+            cnt[2] = -1
+            cnt[3] = 0
+        cnt[0] = 0
+        cnt[4] = -1
+    return nb, nsites
 
 
 def boundary_update(idx, x, y, z, S):
@@ -341,26 +388,10 @@ def boundary_update(idx, x, y, z, S):
             q = neighbor_index(x, y, z, dx, dy, dz, dims[0], dims[1], dims[2], per[0], per[1], per[2])
             if q < 0:
                 continue
-        pair_membership(idx * nk + k, pair_active(idx, q, S), S)
-        pair_membership(q * nk + rev_at(rev, k, y, z), pair_active(q, idx, S), S)
+        pair_membership(idx, k, pair_active(idx, q, S), S)
+        pair_membership(q, rev_at(rev, k, y, z), pair_active(q, idx, S), S)
 
 
-def pair_membership(e, active, S):
-    """O(1) insert into / remove from the active-pair list (swap with the last entry)."""
-    pos = S[PAIR_POS]
-    blist = S[PAIR_LIST]
-    bsize = S[PAIR_COUNT]
-    p = pos[e]
-    if active:
-        if p < 0:
-            n = bsize[0]
-            blist[n] = e
-            pos[e] = n
-            bsize[0] = n + 1
-    elif p >= 0:
-        n = bsize[0] - 1
-        last = blist[n]
-        blist[p] = last
-        pos[last] = p
-        pos[e] = -1
-        bsize[0] = n
+def pair_membership(site, k, active, S):
+    """O(1) insert of (site, k) into / removal from the active-pair set (cpm/kernels/pairset.py)."""
+    set_pair(site, k, S[COPY_OFF].shape[0], active, S[PAIR_LIST], S[PAIR_POS], S[PAIR_ROW_OF], S[PAIR_COUNT])

@@ -19,14 +19,15 @@ CP = 5               # float32[c, NP]  cell table, float32 columns
 COPY_OFF = 6         # int64[k, 3]     copy (flip) neighbour offsets
 FROZEN = 7           # uint8[types]    1 for frozen cell types
 REV_K = 8            # int64[k]        index of the opposite copy offset
-PAIR_POS = 9         # int[N*k]        boundary sampler: position of (site, offset) in PAIR_LIST, -1 if absent
-PAIR_LIST = 10       # int[N*k]        boundary sampler: the active (site, offset) pairs
-PAIR_COUNT = 11      # int64[1]        boundary sampler: number of active pairs
+PAIR_POS = 9         # int[R, k+2]     boundary sampler: per boundary site, positions in PAIR_LIST (cpm/kernels/pairset.py)
+PAIR_LIST = 10       # int[cap]        boundary sampler: the active (site, offset) pairs
+PAIR_COUNT = 11      # int64[6]        boundary sampler: number of active pairs, row bookkeeping, paused MCS
 SURF_OFF = 12        # int64[m, 3]     surface-tracker neighbour offsets
 COPY_FLAT = 13       # int64[k]        flat copy offsets (valid where interior(x, y, z, COPY_MARGIN))
 COPY_MARGIN = 14     # int64[3]
 SURF_FLAT = 15       # int64[m]        flat surface offsets (valid where interior(x, y, z, SURF_MARGIN))
 SURF_MARGIN = 16     # int64[3]
-N_SLOTS = 17
+PAIR_ROW_OF = 17     # int[N]          boundary sampler: each site's row of PAIR_POS, -1 if none
+N_SLOTS = 18
 
 NAMES = {name: value for name, value in globals().items() if name.isupper() and name != "N_SLOTS"}

@@ -7,8 +7,14 @@ The counts follow the arrays the engine really allocates (bytes; "site" = lattic
 
 persistent for the whole run
 - cell field: int32 per site (``cpm/lattice.py``);
-- boundary sampler (``Simulation._build_kernels``): two index arrays of
-  sites x copy-neighbours entries, int32 (int64 from 2**31 - 1 entries on);
+- boundary sampler (``cpm/kernels/pairset.py``), int32 (int64 from 2**31 - 1 sites x k on):
+  dense (up to 128 MiB) a row of k + 2 ints and k list entries per site, plus the site's row
+  number; else compact: one int per site (its row), per boundary site (a site with a copy
+  neighbour in another cell) a row of k + 2 ints, per active pair one list entry (about k / 2
+  per boundary site);
+  the boundary sites are those within the copy reach of the initializers' cells (both sides,
+  overlaps counted twice), doubled for the roughening of a run, at least the set's first
+  capacity;
 - chemical fields (``cpm/pde/fields.py``): float32 per padded site per field; each
   DiffusionSolverFE / ReactionDiffusionSolverFE adds uint8 types + float32 scratch + int8
   boundary indicator per padded site, ReactionDiffusionSolverFE float32 per padded site per
@@ -115,6 +121,22 @@ def _box_pixels(b) -> int:
     return max(0, b.x1 - b.x0 + 1) * max(0, b.y1 - b.y0 + 1) * max(0, b.z1 - b.z0 + 1)
 
 
+def _region_grid(r, blob: bool, dims) -> int:
+    """Cells a Uniform (or Blob) initializer region creates: its grid points (inside the ball)."""
+    nz = dims[2]
+    step = max(int(r.width) + int(r.gap), 1)
+    lo, hi = ((0, 0, 0), dims) if blob else (r.box_min, r.box_max)
+    counts = [max(0, math.ceil((h - l) / step)) for l, h in zip(lo, hi)]
+    if nz == 1:
+        counts[2] = 1 if hi[2] > lo[2] else 0
+    grid = counts[0] * counts[1] * counts[2]
+    if blob:       # the grid points inside the sphere (disk in 2D), at most the grid
+        ball = (math.pi * r.radius ** 2 / step ** 2 if nz == 1
+                else 4 / 3 * math.pi * r.radius ** 3 / step ** 3)
+        grid = min(grid, int(ball) + 1)
+    return grid
+
+
 def _initializer_cells_and_box(model, dims) -> tuple[int, int]:
     """(highest cell id the initializers create, pixels of their largest box)."""
     from cpm.model.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
@@ -128,20 +150,57 @@ def _initializer_cells_and_box(model, dims) -> tuple[int, int]:
         elif isinstance(init, (UniformInitializerSpec, BlobInitializerSpec)):
             blob = isinstance(init, BlobInitializerSpec)
             for r in init.regions:
-                step = max(int(r.width) + int(r.gap), 1)
-                lo, hi = ((0, 0, 0), dims) if blob else (r.box_min, r.box_max)
-                counts = [max(0, math.ceil((h - l) / step)) for l, h in zip(lo, hi)]
-                if nz == 1:
-                    counts[2] = 1 if hi[2] > lo[2] else 0
-                grid = counts[0] * counts[1] * counts[2]
-                if blob:       # the grid points inside the sphere (disk in 2D), at most the grid
-                    ball = (math.pi * r.radius ** 2 / step ** 2 if nz == 1
-                            else 4 / 3 * math.pi * r.radius ** 3 / step ** 3)
-                    grid = min(grid, int(ball) + 1)
-                n_cells += grid
+                n_cells += _region_grid(r, blob, dims)
                 w = int(r.width)
                 biggest = max(biggest, min(w, nx) * min(w, ny) * (min(w, nz) if nz > 1 else 1))
     return n_cells, biggest
+
+
+PAIR_FIRST_ROWS = 256        # cpm/kernels/pairset.py FIRST_ROWS
+PAIR_DENSE_LIMIT = 128 * MiB  # cpm/kernels/pairset.py DENSE_LIMIT
+
+
+def boundary_sampler_bytes(boundary_sites: int, sites: int, k: int) -> int:
+    """The boundary sampler's pair set for about ``boundary_sites`` boundary sites at the start
+    (doubled for a run's roughening, at most the lattice): one int per site, rows of k + 2 ints
+    and ~k / 2 active pairs per boundary site."""
+    isz = 4 if sites * k < 2 ** 31 - 1 else 8
+    if sites * (2 * k + 3) * isz <= PAIR_DENSE_LIMIT:
+        return sites * (2 * k + 3) * isz
+    rows = max(min(2 * boundary_sites, sites), PAIR_FIRST_ROWS)
+    return isz * (sites + rows * (k + 2 + max(k // 2, 1)))
+
+
+def _top_shell(order: int, ndim: int) -> int:
+    from .shells import shell_sq_lengths
+    shells = shell_sq_lengths(ndim)
+    return shells[min(max(int(order), 1), len(shells)) - 1]
+
+
+def _boundary_sites(model, dims, reach: int) -> int:
+    """Sites within ``reach`` of the surface of an initializer's cell, on either side, summed
+    over the cells (PIF boxes, Uniform/Blob grid cells), at most the lattice."""
+    from cpm.model.spec import BlobInitializerSpec, PIFInitializerSpec, UniformInitializerSpec
+
+    def shell(extent):
+        outer = inner = 1
+        for d, n in zip(extent, dims):
+            if n > 1:
+                outer *= min(d + 2 * reach, n)
+                inner *= max(min(d, n) - 2 * reach, 0)
+        return outer - inner
+
+    nx, ny, nz = dims
+    total = 0
+    for init in model.initializers:
+        if isinstance(init, PIFInitializerSpec):
+            total += sum(shell((b.x1 - b.x0 + 1, b.y1 - b.y0 + 1, b.z1 - b.z0 + 1)) for b in init.boxes)
+        elif isinstance(init, (UniformInitializerSpec, BlobInitializerSpec)):
+            blob = isinstance(init, BlobInitializerSpec)
+            for r in init.regions:
+                w = int(r.width)
+                total += _region_grid(r, blob, dims) * shell((w, w, w))
+    return min(total, nx * ny * nz)
 
 
 def estimate(model) -> MemoryEstimate:
@@ -156,8 +215,8 @@ def estimate(model) -> MemoryEstimate:
     est.persistent["cell field"] = 4 * sites
 
     k = neighbour_count(model.potts.neighbor_order, ndim)
-    pairs = sites * k
-    est.boundary_pairs = 2 * pairs * (4 if pairs < 2 ** 31 - 1 else 8)
+    reach = math.isqrt(_top_shell(model.potts.neighbor_order, ndim))
+    est.boundary_pairs = boundary_sampler_bytes(_boundary_sites(model, dims, reach), sites, k)
 
     solvers = [s for s in model.steppables if isinstance(s, (DiffusionSolverFESpec, ReactionDiffusionSolverFESpec))]
     n_fields = sum(len(s.fields) for s in solvers)

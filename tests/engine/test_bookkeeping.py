@@ -51,11 +51,18 @@ def check_tracked_state(sim):
 def check_active_pairs(sim):
     """The boundary sampler's set equals every (site, k) whose copy could change the lattice."""
     lat = sim.lattice
-    rev, pos, plist, psize = sim._bnd
+    ps = sim._bnd                        # cpm/kernels/pairset.py
     nk = len(sim.copy_offsets)
-    members = plist[: psize[0]].astype(np.int64)
-    assert len(set(members.tolist())) == psize[0]
-    assert np.array_equal(pos[members], np.arange(psize[0]))
+    nb, live = int(ps.count[0]), int(ps.count[3])
+    members = ps.plist[:nb].astype(np.int64)
+    assert len(set(members.tolist())) == nb
+    assert ps.positions() == {int(e): i for i, e in enumerate(members)}    # rows hold each position
+    sites = sorted(set((members // nk).tolist()))
+    if not ps.dense:
+        assert len(sites) == live                                         # one live row per boundary site
+    for s in sites:                                                       # found from the site
+        r = ps.row_of(s)
+        assert r >= 0 and ps.rows[r, nk] == s and ps.rows[r, nk + 1] == np.count_nonzero(members // nk == s)
     expect = set()
     ci = sim.cells.ci
     frozen = lambda c: c != 0 and sim.frozen[ci[c, 0]]
@@ -70,9 +77,6 @@ def check_active_pairs(sim):
             if q >= 0 and a != b and not frozen(a) and not frozen(b):
                 expect.add(idx * nk + k)
     assert set(members.tolist()) == expect
-    outside = np.ones(len(pos), dtype=bool)
-    outside[members] = False
-    assert (pos[outside] == -1).all()
 
 
 GEOMS = [((30, 28, 1), ("NoFlux", "NoFlux", "NoFlux")),

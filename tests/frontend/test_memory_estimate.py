@@ -68,7 +68,7 @@ def test_only_the_boundary_sampler_too_big_warns_at_load_and_is_refused_before_a
     text = xml(300, 300)
     est = estimate(parse_xml_string(text, None, "m.xml"))
     exact, boundary = est.total("exact"), est.total("boundary")
-    assert boundary - exact == est.boundary_pairs == 2 * 300 * 300 * 8 * 4
+    assert boundary - exact == est.boundary_pairs > 0
     avail(exact + 1000)
     m = parse_xml_string(text, None, "m.xml")
     (w,) = [w for w in m.warnings if "boundary sampler" in w]
@@ -126,6 +126,30 @@ def test_persistent_state_matches_tracemalloc(warm, tmp_path):
     _, _, peak = _traced(sim.initialize)               # one 600 x 200 PIF box
     want = est.transients["initialisation"]
     assert abs(peak - want) <= 0.2 * want, (peak, want)
+
+
+@pytest.mark.parametrize("layout", ["dense", "compact"])
+def test_boundary_sampler_estimate_follows_the_cells_boundary(warm, layout, monkeypatch):
+    # cpm/kernels/pairset.py: dense below its DENSE_LIMIT (counted exactly), else compact, growing
+    # with the boundary: there the estimate (the initial boundary doubled for a run's roughening)
+    # is at least what initialising allocates and at most 8 times it (capacities double as the
+    # set grows: an allocation is 1 to 2 times what is in use)
+    from cpm.kernels import pairset
+    from cpm.simulation import Simulation
+    if layout == "compact":                            # the layout of lattices past the limit
+        monkeypatch.setattr(pairset, "DENSE_LIMIT", 0)
+        monkeypatch.setattr(memory, "PAIR_DENSE_LIMIT", 0)
+    init = ('<Steppable Type="UniformInitializer"><Region><BoxMin x="20" y="20" z="0"/><BoxMax x="180" y="180" z="1"/>'
+            '<Gap>0</Gap><Width>5</Width><Types>A</Types></Region></Steppable>')
+    m = parse_xml_string(xml(200, 200, init=init), None, "m.xml")
+    sim = Simulation(m, sampler="boundary", seed=1)
+    sim.initialize()
+    assert sim._bnd.dense == (layout == "dense")
+    got, want = sim._bnd.nbytes(), estimate(m).boundary_pairs
+    if layout == "dense":
+        assert abs(got - want) <= 64, (got, want)
+    else:
+        assert got <= want <= 8 * got, (got, want)
 
 
 def test_cell_table_capacity(warm):

@@ -17,7 +17,7 @@ from numba import njit
 
 from cpm.kernels import compose, state
 from cpm.kernels.state import (CF, CI, COPY_FLAT, COPY_MARGIN, COPY_OFF, CP, DIMS, FIELD, FROZEN, N_SLOTS,
-                               PAIR_COUNT, PAIR_LIST, PAIR_POS, PERIODIC, REV_K, SURF_FLAT, SURF_MARGIN, SURF_OFF)
+                               PAIR_COUNT, PAIR_LIST, PAIR_POS, PAIR_ROW_OF, PERIODIC, REV_K, SURF_FLAT, SURF_MARGIN, SURF_OFF)
 from cpm.neighbors import flat_table
 from cpm.simulation import Simulation
 from tests.helpers import contact, make_model, surface, volume
@@ -60,8 +60,10 @@ def test_names_match_simulation_state_tuple():
     off = sim.copy_offsets
     assert S[REV_K].shape == (k,)
     assert all((off[S[REV_K][j]] == -off[j]).all() for j in range(k))          # the opposite offset
-    n_pairs = sim.lattice.field.size * k
-    assert S[PAIR_POS].size == n_pairs and S[PAIR_LIST].size == n_pairs and S[PAIR_COUNT].shape == (1,)
+    ps = sim._bnd                               # the pair set (cpm/kernels/pairset.py)
+    assert S[PAIR_POS] is ps.rows and S[PAIR_LIST] is ps.plist and S[PAIR_ROW_OF] is ps.site_row
+    assert S[PAIR_POS].shape[1] == k + 2 and S[PAIR_COUNT].shape == (6,)
+    assert S[PAIR_ROW_OF].shape == (sim.lattice.field.size,)
     for (f, mg), (flat, margin) in (((COPY_FLAT, COPY_MARGIN), flat_table(off, sim.lattice.dims)),
                                    ((SURF_FLAT, SURF_MARGIN), flat_table(sim.surface_offsets, sim.lattice.dims))):
         assert np.array_equal(S[f], flat) and np.array_equal(S[mg], margin)
