@@ -103,6 +103,8 @@ def parse_potts(el, ctx: ParseContext) -> Optional[PottsSpec]:
         v = ctx.int_text(e, unsigned=True)
         if v is not None:
             spec.steps = v
+    if (e := first("EnergyFunctionCalculator")) is not None:
+        spec.energy_function_calculator = ctx.attr(e, "Type", required=False) or ""
     if (e := first("Anneal")) is not None:
         ctx.int_text(e, unsigned=True)
         ctx.warn(e, "Anneal has no effect when CompuCell3D runs from Python; it is ignored")

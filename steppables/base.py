@@ -881,7 +881,6 @@ _NOT_SUPPORTED = {
     "changeNumberOfWorkNodes": "parallel work nodes",
     "merge_cells": "merge_cells",
     "cell_velocity": "cell velocities",
-    "get_energy_calculations": "energy calculation records",
     "get_copy_of_cell_boundary_pixels": "boundary pixel copies",
     "getCopyOfCellBoundaryPixels": "boundary pixel copies",
     "hex2Cartesian": "hexagonal lattices", "cartesian2Hex": "hexagonal lattices",
@@ -909,6 +908,11 @@ def _unsupported(method, feature):
 for _m, _feat in _NOT_SUPPORTED.items():
     setattr(SteppableBasePy, _m, _unsupported(_m, _feat))
 del _m, _feat
+
+# per-attempt energy records (steppables/energy_records.py)
+from .energy_records import get_energy_calculations as _gec  # noqa: E402
+SteppableBasePy.get_energy_calculations = _gec
+del _gec
 
 # whole-region edits of the cell field (steppables/lattice_edit.py)
 from .lattice_edit import METHODS as _EDITS  # noqa: E402

@@ -300,7 +300,12 @@ def run():
     if out:                                # before anything is computed (cpm.io.outputs)
         from cpm.io.outputs import check_writable_folder
         check_writable_folder(out)
-    sim = runs.simulation(model, sampler=opts.sampler, seed=opts.seed, cc3d_version=opts.cc3d_version,
+    sampler = opts.sampler
+    if getattr(model.potts, "energy_function_calculator", "") == "Statistics" and sampler != "exact":
+        warn_once("energy_statistics", "EnergyFunctionCalculator Statistics records CompuCell3D's per-attempt "
+                                       "energies: running on the exact sampler (CompuCell3D's attempt stream)")
+        sampler = "exact"
+    sim = runs.simulation(model, sampler=sampler, seed=opts.seed, cc3d_version=opts.cc3d_version,
                          output_dir=out or pg.output_dir)
     session = Session(sim)
     pg.session = session

@@ -317,9 +317,8 @@ ElasticityDataList = not_supported_class("ElasticityDataList", "the ElasticityTr
 ElasticityDataIterator = not_supported_class("ElasticityDataIterator", "the ElasticityTracker plugin")
 PlasticityDataList = not_supported_class("PlasticityDataList", "the PlasticityTracker plugin")
 PlasticityDataIterator = not_supported_class("PlasticityDataIterator", "the PlasticityTracker plugin")
-_ENERGY_RECORDS = "the EnergyFunctionCalculator (energy records) plugin"
-EnergyDataList = not_supported_class("EnergyDataList", _ENERGY_RECORDS)
-EnergyDataListIterator = not_supported_class("EnergyDataListIterator", _ENERGY_RECORDS)
+from .energy_records import EnergyDataList  # noqa: E402  (self.get_energy_calculations())
+EnergyDataListIterator = iter
 
 
 __all__ = ["CellList", "CellListByType", "ClusterList", "Clusters", "ClusterCellList", "CompartmentList",

@@ -34,6 +34,8 @@ class Session:
         self.steering = Steering(self)
         self.simulator = SimulatorFacade(self)
         self.inventory_facade = InventoryFacade(self)
+        from .energy_records import install
+        self.energy_recorder = install(sim)      # <EnergyFunctionCalculator Type="Statistics"/> records
 
 
 class SimulatorFacade(_Facade):

@@ -52,6 +52,9 @@ class PottsSpec:
     test_output_generate: bool = False
     test_run: bool = False
     debug_output_frequency: int = 0
+    # <EnergyFunctionCalculator Type="Statistics"/>: per-attempt energy records for Python
+    # (get_energy_calculations, steppables/energy_records.py); "" when not declared
+    energy_function_calculator: str = ""
     source: Source = field(default_factory=Source)
     lattice_type: str = "Square"               # LatticeType: Square or Hexagonal (cpm/hex_lattice.py)
     # <CustomAcceptanceFunction>: the acceptance probability as a muParser expression in T and
