@@ -98,9 +98,12 @@ def test_chemotaxis_without_a_field_and_without_a_solver():
 
 
 def test_chemotaxis_on_a_solver_not_implemented_yet():
+    todo = "ReactionDiffusionSolverFE_OpenCL_Implicit"          # a solver still on the to-do list
+    from cc3dml.plugins.known import NOT_IMPLEMENTED_STEPPABLES
+    assert todo in NOT_IMPLEMENTED_STEPPABLES, "pick another solver of cc3dml/plugins/known.py"
     e = errors(model_xml(body=chemotaxis('<ChemicalField Name="F"/>') +
-                         '<Steppable Type="FlexibleDiffusionSolverFE"><DiffusionField Name="F"/></Steppable>'))
-    assert e.only_not_implemented and e.not_implemented == ["FlexibleDiffusionSolverFE"]
+                         f'<Steppable Type="{todo}"><DiffusionField Name="F"/></Steppable>'))
+    assert e.only_not_implemented and e.not_implemented == [todo]
 
 
 def test_bad_chemotaxis_entries():

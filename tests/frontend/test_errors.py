@@ -20,16 +20,16 @@ def test_all_problems_of_one_file_reported_together():
   <Plugin Name="Volume"><TargetVolume>25</TargetVolume><LambdaVolume>-1</LambdaVolume></Plugin>
   <Plugin Name="Contact"><Energy Type1="Bdy" Type2="Medium">1</Energy></Plugin>
   <Plugin Name="Volumee"/>
-  <Plugin Name="Elasticity"/>
+  <Plugin Name="Polarization23"/>
   <Steppable Type="PIFInitializer"><PIFName>missing.piff</PIFName></Steppable>""")
     e = errors(xml, base_dir="/nonexistent-dir")
     msgs = e.messages()
     assert len(msgs) == 7, msgs
     assert [m.split(":")[1] for m in msgs] == ["4", "4", "11", "12", "13", "14", "15"]   # sorted by line
-    assert e.not_implemented == ["Elasticity"] and len(e.real_errors) == 6
+    assert e.not_implemented == ["Polarization23"] and len(e.real_errors) == 6
     text = str(e)
     assert text.splitlines()[0] == "7 problems in model.xml:"
-    assert text.splitlines()[-1] == "  not implemented yet: Elasticity"
+    assert text.splitlines()[-1] == "  not implemented yet: Polarization23"
     assert "model.xml:15: /CompuCell3D/Steppable[@Type='PIFInitializer']/PIFName: PIF file not found: " \
            "/nonexistent-dir/missing.piff" in text
 
@@ -101,16 +101,16 @@ def test_warnings_travel_with_errors():
 
 
 def test_allow_not_implemented_returns_partial_spec():
-    xml = model_xml(body='<Plugin Name="Volume"/><Plugin Name="Plasticity"><Lambda>10</Lambda></Plugin>')
+    xml = model_xml(body='<Plugin Name="Volume"/><Plugin Name="Polarization23"><Lambda>10</Lambda></Plugin>')
     m = parse_xml_string(xml, None, "model.xml", allow_not_implemented=True)
-    assert m.not_implemented == ["Plasticity"]
+    assert m.not_implemented == ["Polarization23"]
     assert [p.name for p in m.plugins] == ["CellType", "Volume"]
-    assert any("plugin Plasticity is a CompuCell3D plugin that is not implemented yet (skipped)" in w
+    assert any("plugin Polarization23 is a CompuCell3D plugin that is not implemented yet (skipped)" in w
                for w in m.warnings)
 
 
 def test_model_errors_pickle():
     import pickle
-    e = errors(model_xml(body='<Plugin Name="Volum"/><Plugin Name="Plasticity"/>'))
+    e = errors(model_xml(body='<Plugin Name="Volum"/><Plugin Name="Polarization23"/>'))
     e2 = pickle.loads(pickle.dumps(e))
-    assert e2.messages() == e.messages() and e2.not_implemented == ["Plasticity"] and str(e2) == str(e)
+    assert e2.messages() == e.messages() and e2.not_implemented == ["Polarization23"] and str(e2) == str(e)

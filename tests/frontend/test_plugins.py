@@ -269,13 +269,14 @@ def test_unknown_plugin_with_suggestion():
 
 
 def test_not_implemented_plugin_is_reported_as_such():
-    e = errors(model_xml(body='<Plugin Name="Polarization23"/><Plugin Name="Plasticity"/>'))
+    todo = sorted(set(NOT_IMPLEMENTED_PLUGINS) - {"Polarization23"})[0]   # any name still on the to-do list
+    e = errors(model_xml(body=f'<Plugin Name="Polarization23"/><Plugin Name="{todo}"/>'))
     assert e.only_not_implemented
-    assert e.not_implemented == ["Polarization23", "Plasticity"]
+    assert e.not_implemented == ["Polarization23", NOT_IMPLEMENTED_PLUGINS[todo]]
     assert e.messages()[0] == ("model.xml:10: /CompuCell3D/Plugin[@Name='Polarization23']: plugin "
                                "Polarization23 is a CompuCell3D plugin that is not implemented yet")
     # mixed with a real error: still both reported, but not "only not implemented"
-    e = errors(model_xml(body='<Plugin Name="Plasticity"/><Plugin Name="Volum"/>'))
+    e = errors(model_xml(body=f'<Plugin Name="{todo}"/><Plugin Name="Volum"/>'))
     assert not e.only_not_implemented and len(e.real_errors) == 1 and e.spec is None
 
 
