@@ -17,17 +17,7 @@ from __future__ import annotations
 import sys
 import time
 
-_MODEL = """<CompuCell3D>
- <Potts><Dimensions x="8" y="8" z="1"/><Steps>1</Steps><Temperature>10</Temperature></Potts>
- <Plugin Name="CellType"><CellType TypeId="0" TypeName="Medium"/><CellType TypeId="1" TypeName="A"/></Plugin>
- <Plugin Name="Volume"><TargetVolume>4</TargetVolume><LambdaVolume>1</LambdaVolume></Plugin>
-</CompuCell3D>"""
-
-KERNELS = (  # (sampler, random stream, a CompuCell3D version with that stream, label)
-    ("boundary", "fast", "4.8.0", "boundary sampler (xoshiro256**)"),
-    ("exact", "mt", "4.8.0", "exact sampler (MersenneTwister, CompuCell3D >= 4.3, and Knuth's Legacy "
-                             "generator, older versions)"),
-)
+from cpm.kernels.warm import GENERIC_KERNELS as KERNELS, queries_marker, warm_generic as warm_one  # noqa: F401
 
 
 def add_arguments(p):
@@ -39,39 +29,6 @@ def add_arguments(p):
     p.add_argument("--queries", action="store_true",
                    help="also compile the Python-side queries (Simulation.delta_energy, trace replay's "
                         "constraint check): what the test suite uses; about doubles the time")
-
-
-def warm_one(sampler: str, version: str, queries: bool = False):
-    """Compile (or load) the generic kernel for one (sampler, stream); returns (rng kind, seconds,
-    was it compiled before)."""
-    import os
-    from cc3dml.parse import parse_xml_string
-    from cpm.kernels import compose
-    from cpm.kernels.warm import compile_entry_points
-    from cpm.simulation import Simulation
-    old = os.environ.get("CPM_KERNEL")
-    os.environ["CPM_KERNEL"] = "generic"
-    try:
-        sim = Simulation(parse_xml_string(_MODEL), sampler=sampler, seed=1, cc3d_version=version)
-    finally:
-        if old is None:
-            os.environ.pop("CPM_KERNEL", None)
-        else:
-            os.environ["CPM_KERNEL"] = old
-    if sim.kernel_kind != "generic":                 # pragma: no cover (Volume always has a slot)
-        raise RuntimeError(f"the generic kernel cannot run the warm-up model: {sim.generic_reason}")
-    before = compose.is_compiled(sim.K.DIGEST)
-    t0 = time.perf_counter()
-    compile_entry_points(sim.K, sampler, sim.S, sim.TP, sim.A, sim.rng_state, sim.term_out, full=queries)
-    compose.mark_compiled(sim.K.DIGEST)
-    if queries:
-        compose.mark_compiled(queries_marker(sim.K.DIGEST))
-    return sim.rng_kind, time.perf_counter() - t0, before
-
-
-def queries_marker(digest: str) -> str:
-    """The marker name saying that ``digest``'s Python-side queries are compiled too."""
-    return f"{digest}.queries"
 
 
 def all_compiled(queries: bool = False) -> bool:

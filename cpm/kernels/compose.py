@@ -384,7 +384,14 @@ def _template_and_jit(sample_tp, rng: str, overrides=()) -> list[str]:
                "delta_energy", "constraint_energy", "has_constraint", "set_pixel_at", "set_pixel",
                "boundary_update", "pair_membership", "pair_active", "mcs_hooks"):
         lines.append(f"{fn} = {inl}({fn})")
-    for fn in ("_evaluate", "_sweep_exact", "_sweep_boundary", "_sweeps_exact", "_sweeps_boundary",
+    # One compiled entry point per sampler (run_exact / run_boundary) with its MCS loop
+    # (_sweeps_*) IR-inlined and the sweep a call: every separately compiled function that links
+    # the sweep re-runs LLVM's module optimisation over all it links, so the sweep is optimised
+    # twice per kernel, not four times (docs/engine-internals.md, compile model).  IR-inlining the
+    # sweep into the entry point too compiled slower.
+    lines.append("_sweeps_exact = _inl(_sweeps_exact)")
+    lines.append("_sweeps_boundary = _inl(_sweeps_boundary)")
+    for fn in ("_evaluate", "_sweep_exact", "_sweep_boundary",
                "_set_pixels", "_rebuild_boundary",
                "_detach_S", "_detach_TP", "_detach_A"):
         lines.append(f"{fn} = _jit({fn})")
@@ -518,24 +525,38 @@ def generate_generic_source(sampler: str, rng: str) -> str:
 _ENTRY_POINTS = """
 # ---- entry points: every array replaced by an unmanaged view (cpm.kernels.jit) ----
 @_jit
+def run_exact(n_mcs, mcs0, hooks, start, n_attempts, S, TP, A, rng, out, trace, stats):
+    return _sweeps_exact(n_mcs, mcs0, hooks, start, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A),
+                         unmanaged(rng), unmanaged(out), unmanaged(trace), unmanaged(stats))
+
+# plain Python, one call of run_exact each (nothing compiled twice): sweep_exact = one MCS from
+# attempt ``start``, no per-MCS hooks; sweeps_exact = n_mcs MCS with them
 def sweep_exact(n_attempts, start, S, TP, A, rng, out, trace, stats):
-    return _sweep_exact(n_attempts, start, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
-                        unmanaged(out), unmanaged(trace), unmanaged(stats))
+    return run_exact(1, 0, False, start, n_attempts, S, TP, A, rng, out, trace, stats)
 
-@_jit
-def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
-    return _sweep_boundary(n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
-                           unmanaged(out), unmanaged(stats))
-
-@_jit
 def sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
-    _sweeps_exact(n_mcs, mcs0, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
-                  unmanaged(out), unmanaged(trace), unmanaged(stats))
+    run_exact(n_mcs, mcs0, True, 0, n_attempts, S, TP, A, rng, out, trace, stats)
 
 @_jit
+def run_boundary(n_mcs, mcs0, hooks, n_attempts, S, TP, A, rng, out, stats):
+    return _sweeps_boundary(n_mcs, mcs0, hooks, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A),
+                            unmanaged(rng), unmanaged(out), unmanaged(stats))
+
+# plain Python, one call of run_boundary each: sweep_boundary = ``n_attempts`` attempts of one MCS,
+# no per-MCS hooks, returning -1 when done or the attempts left when the pair set needs room (the
+# caller grows it and calls again with them); sweeps_boundary = n_mcs MCS with hooks, returning
+# the MCS completed (the MCS in progress resumes from PAIR_COUNT[4] on the next call)
+def sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
+    cnt = S[PAIR_COUNT]
+    pending = cnt[4]
+    cnt[4] = -1
+    done = run_boundary(1, 0, False, n_attempts, S, TP, A, rng, out, stats)
+    left = -1 if done == 1 else int(cnt[4])
+    cnt[4] = pending
+    return left
+
 def sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):
-    return _sweeps_boundary(n_mcs, mcs0, n_attempts, _detach_S(S), _detach_TP(TP), _detach_A(A), unmanaged(rng),
-                            unmanaged(out), unmanaged(stats))
+    return run_boundary(n_mcs, mcs0, True, n_attempts, S, TP, A, rng, out, stats)
 
 @_jit
 def set_pixels(indices, new, S, TP):

@@ -142,14 +142,14 @@ def pack(plan: Plan, TP: tuple) -> tuple:
 
 # Positional index of the TP argument of each kernel function a caller may use with a
 # model's own TP (entry points, and the inlined helpers tests call directly).
-_TP_ARG = {"sweep_exact": 3, "sweep_boundary": 2, "sweeps_exact": 4, "sweeps_boundary": 4, "set_pixels": 3,
+_TP_ARG = {"run_exact": 6, "run_boundary": 5, "sweep_exact": 3, "sweep_boundary": 2, "sweeps_exact": 4, "sweeps_boundary": 4, "set_pixels": 3,
            "evaluate": 5, "constraint_value": 4, "constraint_energy": 4, "delta_energy": 8, "set_pixel": 3,
            "mcs_hooks": 2}
 
 
 # Positional index of the random-state argument of the exact sampler's entry points: the
 # generic exact kernel takes the pair of stream states (compose.EXACT_STREAMS).
-_RNG_ARG = {"sweep_exact": 5, "sweeps_exact": 6}
+_RNG_ARG = {"run_exact": 8, "sweep_exact": 5, "sweeps_exact": 6}
 _NO_MT = np.zeros(0, dtype=np.uint32)
 _NO_KNUTH = np.zeros(0, dtype=np.int64)
 

@@ -263,25 +263,34 @@ def _sweep_boundary(n_attempts, S, TP, A, rng, out, stats):
     return -1
 
 
-def _sweeps_exact(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, trace, stats):
-    """``n_mcs`` consecutive MCS of the exact sampler in one call, ``trace`` with no rows (no
-    per-attempt record): what the run loop uses between steppable calls.  The same draws and
-    copies as one call per MCS."""
+def _sweeps_exact(n_mcs, mcs0, hooks, start, n_attempts, S, TP, A, rng, out, trace, stats):
+    """``n_mcs`` consecutive MCS of the exact sampler in one call, the first from attempt
+    ``start``; ``hooks``: the terms' per-MCS hooks before each MCS (``mcs0``, ``mcs0 + 1``, ...:
+    the run loop between steppable calls), else none (one MCS from Python, a traced MCS).  The
+    same draws and copies as one call per MCS.  Returns ``n_attempts``, or the attempt to resume
+    at when the trace buffer filled (tracing callers pass ``n_mcs = 1``)."""
+    a = start
     for m in range(n_mcs):
-        mcs_hooks(mcs0 + m, S, TP)
-        _sweep_exact(n_attempts, int64(0), S, TP, A, rng, out, trace, stats)   # int64: not a second compile for Literal[int](0)
+        if hooks:
+            mcs_hooks(mcs0 + m, S, TP)
+        a = _sweep_exact(n_attempts, a, S, TP, A, rng, out, trace, stats)
+        if a < n_attempts:
+            return a
+        a = int64(0)
+    return n_attempts
 
 
-def _sweeps_boundary(n_mcs, mcs0, n_attempts, S, TP, A, rng, out, stats):
-    """``n_mcs`` consecutive MCS of the boundary sampler in one call (see ``_sweeps_exact``).
-    Returns how many MCS were completed: fewer than ``n_mcs`` when the pair set needed room,
-    the attempts left of the MCS in progress then kept in PAIR_COUNT[4] (the next call
-    resumes it without running its MCS hooks again)."""
+def _sweeps_boundary(n_mcs, mcs0, hooks, n_attempts, S, TP, A, rng, out, stats):
+    """``n_mcs`` consecutive MCS of the boundary sampler in one call (see ``_sweeps_exact``;
+    ``hooks`` as there).  Returns how many MCS were completed: fewer than ``n_mcs`` when the
+    pair set needed room, the attempts left of the MCS in progress then kept in PAIR_COUNT[4]
+    (the next call resumes it without running its MCS hooks again)."""
     cnt = S[PAIR_COUNT]
     for m in range(n_mcs):
         left = cnt[4]
         if left < 0:
-            mcs_hooks(mcs0 + m, S, TP)
+            if hooks:
+                mcs_hooks(mcs0 + m, S, TP)
             left = n_attempts
         cnt[4] = -1
         left = _sweep_boundary(left, S, TP, A, rng, out, stats)

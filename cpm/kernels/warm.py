@@ -124,12 +124,56 @@ def spawn_warmup() -> bool:
     return True
 
 
+# The generic kernels (cpm/kernels/generic.py), one per sampler: (sampler, random stream, a
+# CompuCell3D version with that stream, label).  The exact one serves both exact streams
+# (compose.EXACT_STREAMS).  `cpm warmup` (cpm/cli/warmup.py) compiles these.
+GENERIC_KERNELS = (
+    ("boundary", "fast", "4.8.0", "boundary sampler (xoshiro256**)"),
+    ("exact", "mt", "4.8.0", "exact sampler (MersenneTwister, CompuCell3D >= 4.3, and Knuth's Legacy "
+                             "generator, older versions)"),
+)
+
+
+def queries_marker(digest: str) -> str:
+    """The marker name saying that ``digest``'s Python-side queries are compiled too."""
+    return f"{digest}.queries"
+
+
+def warm_generic(sampler: str, version: str, queries: bool = False):
+    """Compile (or load) the generic kernel for one sampler on a one-term model (8x8, Volume);
+    returns (rng kind, seconds, was it compiled before)."""
+    import time
+    from cpm.kernels import compose
+    from cpm.model.spec import CellTypeSpec, ModelSpec, PluginSpec, PottsSpec, VolumeParams
+    from cpm.simulation import Simulation
+    model = ModelSpec(potts=PottsSpec(dim=(8, 8, 1), temperature=10.0),
+                      cell_types=[CellTypeSpec(0, "Medium"), CellTypeSpec(1, "A")],
+                      plugins=[PluginSpec("Volume", VolumeParams(mode="global", target=4.0, lambda_=1.0))])
+    old = os.environ.get("CPM_KERNEL")
+    os.environ["CPM_KERNEL"] = "generic"
+    try:
+        sim = Simulation(model, sampler=sampler, seed=1, cc3d_version=version)
+    finally:
+        if old is None:
+            os.environ.pop("CPM_KERNEL", None)
+        else:
+            os.environ["CPM_KERNEL"] = old
+    if sim.kernel_kind != "generic":                 # pragma: no cover (Volume always has a slot)
+        raise RuntimeError(f"the generic kernel cannot run the warm-up model: {sim.generic_reason}")
+    before = compose.is_compiled(sim.K.DIGEST)
+    t0 = time.perf_counter()
+    compile_entry_points(sim.K, sampler, sim.S, sim.TP, sim.A, sim.rng_state, sim.term_out, full=queries)
+    compose.mark_compiled(sim.K.DIGEST)
+    if queries:
+        compose.mark_compiled(queries_marker(sim.K.DIGEST))
+    return sim.rng_kind, time.perf_counter() - t0, before
+
+
 def _warm_generic() -> int:
-    from cpm.cli.warmup import KERNELS, warm_one
     from cpm.kernels import compose
     try:
-        for sampler, _, version, _ in KERNELS:
-            warm_one(sampler, version)
+        for sampler, _, version, _ in GENERIC_KERNELS:
+            warm_generic(sampler, version)
     finally:
         compose.unlock(WARMUP_LOCK)
     return 0

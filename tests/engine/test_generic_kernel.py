@@ -124,7 +124,7 @@ def test_background_compile_marks_the_specialised_kernel_compiled(monkeypatch, t
                           sim.rng_state, sim.term_out)          # one compile per digest at a time
     (cmd, kw), = started
     assert cmd[1:3] == ["-m", "cpm.kernels.warm"] and kw["env"]["CPM_KERNEL"] == "specialised"
-    sigs = {n: len(getattr(sim.K, n).signatures) for n in ("set_pixels", "sweep_boundary", "sweeps_boundary")}
+    sigs = {n: len(getattr(sim.K, n).signatures) for n in ("set_pixels", "run_boundary")}
     monkeypatch.setattr(warm.os, "nice", lambda n: 0)          # the child lowers its priority: not this process
     assert warm.main([cmd[3]]) == 0
     assert marked == [digest]
@@ -183,7 +183,7 @@ def test_a_fresh_machine_compiles_every_generic_kernel_in_one_background_process
     assert warm.spawn_warmup() and not warm.spawn_warmup()
     assert [c[1:] for c in started] == [["-m", "cpm.kernels.warm", "--generic"]]
     warmed = []
-    monkeypatch.setattr(warmup, "warm_one", lambda sampler, version: warmed.append(sampler))
+    monkeypatch.setattr(warm, "warm_generic", lambda sampler, version: warmed.append(sampler))
     monkeypatch.setattr(warm.os, "nice", lambda n: 0)          # the child lowers its priority: not this process
     assert warm.main(["--generic"]) == 0
     assert warmed == [k[0] for k in warmup.KERNELS] and set(warmed) == {"boundary", "exact"}

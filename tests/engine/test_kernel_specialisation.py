@@ -42,11 +42,11 @@ def test_parameter_values_do_not_change_the_kernel():
     fill_random_cells(a, n_cells=4, seed=1)
     K = a.K
     a.sweep()
-    sigs = len(K.sweep_boundary.signatures)
+    sigs = len(K.run_boundary.signatures)
     a.cells.cp[a.cells.alive_ids(), 0] = 9.0     # a new target volume for every cell
     a.refresh_params()
     a.sweep()
-    assert a.K is K and len(K.sweep_boundary.signatures) == sigs
+    assert a.K is K and len(K.run_boundary.signatures) == sigs
 
 
 def test_different_terms_give_different_kernels():
