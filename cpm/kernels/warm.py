@@ -45,13 +45,13 @@ def _compile(K, sampler, S, TP, A, rng_state, term_out, full) -> None:
     if getattr(K, "EXACT_STREAMS", False) and not hasattr(K, "packed"):   # the raw generic exact module
         from cpm.kernels.generic import stream_pair
         state = stream_pair(state)
+    # the samplers' one compiled entry point each, with zero MCS (sweep_*/sweeps_* are Python
+    # wrappers of them; with 0 MCS nothing reads the state, which may be stand_in's 1-element arrays)
     if sampler == "exact":
         trace = np.zeros((0, 10), dtype=np.float64)
-        K.sweep_exact(0, 0, S, TP, A, state, term_out, trace, stats)
-        K.sweeps_exact(0, 0, 0, S, TP, A, state, term_out, trace, stats)
+        K.run_exact(0, 0, False, 0, 0, S, TP, A, state, term_out, trace, stats)
     else:
-        K.sweep_boundary(0, S, TP, A, state, term_out, stats)
-        K.sweeps_boundary(0, 0, 0, S, TP, A, state, term_out, stats)
+        K.run_boundary(0, 0, False, 0, S, TP, A, state, term_out, stats)
     mod = getattr(K, "module", K)
     ty = numba.typeof
     if sampler == "boundary":                    # initializers and type changes call it (small)

@@ -17,7 +17,7 @@ EXPECTED_NOT_IMPLEMENTED = {
     "ContactLocalProductExample_test_run": set(),
     "ContactMultiCad_test_run": set(),
     "ConvergentExtension_test_run": set(),
-    "Curvature_test_run": {"LatticeType Hexagonal", "Curvature"},
+    "Curvature_test_run": set(),
     "ExternalPotential_test_run": set(),
     "FocalPointPlasticityAnchorsPython_test_run": set(),
     "FocalPointPlasticityCompartmentsPython3D_test_run": set(),

@@ -80,8 +80,8 @@ def test_get_cell_neighbor_data_list_needs_the_tracker():
 
 def test_not_supported_api_names_the_feature():
     def body(s):
-        with pytest.raises(NotImplementedError, match="chemical fields"):
-            s.get_field_secretor("FGF")
+        with pytest.raises(NotImplementedError, match="MaBoSS models"):
+            s.add_maboss_to_cell(None, "m")
         with pytest.raises(NotImplementedError, match="simulator.getBoundaryStrategy"):
             s.simulator.getBoundaryStrategy()
     in_start(body)
@@ -136,7 +136,7 @@ class TargetWriter(SteppableBasePy):
 def test_writing_targets_every_mcs_never_recompiles(sampler):
     sim = small_sim(sampler=sampler, **tracked_plugins())
     K = sim.K
-    sweep = K.sweep_boundary if sampler == "boundary" else K.sweep_exact
+    sweep = K.run_boundary if sampler == "boundary" else K.run_exact      # the compiled entry points
     run_steppables(sim, [TargetWriter(frequency=1)], steps=3)
     sigs = (len(sweep.signatures), len(K.set_pixels.signatures))
     run_steppables(sim, [TargetWriter(frequency=1)], steps=40)

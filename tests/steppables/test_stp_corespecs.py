@@ -472,10 +472,11 @@ def test_registry_rules(tmp_path, capsys):
     main = SPECS_MAIN.format(steps=5, extra_import="", body="CompuCellSetup.register_specs(object())")
     assert cli(["validate", "--exec", str(make_project(tmp_path / "obj", main))]) == 1
     assert "is not a core specs instance" in capsys.readouterr().err
-    # a plugin this engine does not implement: the parser's not-implemented report
-    main = SPECS_MAIN.format(steps=5, extra_import="", body="CompuCellSetup.register_specs(CurvaturePlugin())")
-    assert cli(["validate", "--exec", str(make_project(tmp_path / "curv", main))]) == 1
-    assert "plugin Curvature is a CompuCell3D plugin that is not implemented yet" in capsys.readouterr().err
+    # a steppable this engine does not implement (cc3dml/plugins/known.py): the parser's not-implemented report
+    main = SPECS_MAIN.format(steps=5, extra_import="",
+                             body="CompuCellSetup.register_specs(PIFDumperSteppable('out.piff', 10))")
+    assert cli(["validate", "--exec", str(make_project(tmp_path / "pifd", main))]) == 1
+    assert "steppable PIFDumper is a CompuCell3D steppable that is not implemented yet" in capsys.readouterr().err
 
 
 STEER_STEPPABLES = '''
