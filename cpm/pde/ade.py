@@ -31,7 +31,7 @@ from numba import njit
 from cpm.cells import TYPE
 from cpm.kernels.jit import OPTIONS as OPT
 from cpm.model.spec import BC_DERIVATIVE, BC_PERIODIC
-from cpm.pde.diffusion_fe import KIND, bc_ghosts, fill_types, secrete_constant, secrete_on_contact
+from cpm.pde.diffusion_fe import KIND, bc_ghosts
 from cpm.pde.flexible_fe import FlexibleDiffusionSolverFE, _FlexField
 
 
@@ -167,6 +167,8 @@ class FlexibleDiffusionSolverADE(FlexibleDiffusionSolverFE):
     name = "FlexibleDiffusionSolverADE"
     expression_applies = False
 
+    _secrete = staticmethod(ade_secrete)  # secrete_all is FlexibleDiffusionSolverFE's, with this kernel
+
     def __init__(self, spec, sim):
         super().__init__(spec, sim)
         # coupling applies whatever ExtraTimesPerMCS says (the ADE ignores it)
@@ -181,23 +183,6 @@ class FlexibleDiffusionSolverADE(FlexibleDiffusionSolverFE):
         self.V = np.zeros(n, dtype=np.float32)
         self.out = np.zeros((len(self.fields), n), dtype=np.float32)
         self.d = sum(1 for v in self.dims if v > 1)
-
-    def secrete_all(self):
-        sim = self.sim
-        nx, ny, nz = self.dims
-        fill_types(self.tp, sim.lattice.field, sim.cells.ci, nx, ny, nz)
-        for f in self.fields:
-            s = f.secr
-            c = self.row(f)
-            for kind in s.kinds:
-                if kind == "ConstantConcentration":
-                    secrete_constant(c, self.tp, s.has_cc, s.cc, nx, ny, nz)
-                elif kind == "Secretion":
-                    ade_secrete(c, self.tp, s.has_secr, s.secr, bool(f.spec.uptake), s.has_up, s.up_max, s.up_rel,
-                                nx, ny, nz)
-                else:
-                    secrete_on_contact(c, sim.lattice.field, sim.cells.ci, s.has_soc_row, s.has_soc, s.soc,
-                                       self.potts_off, self.potts_periodic, nx, ny, nz)
 
     def diffuse_all(self):
         sim = self.sim

@@ -131,6 +131,8 @@ class FlexibleDiffusionSolverFE:
     thresholds_apply = True
     avoid_applies = True
 
+    _secrete = staticmethod(secrete)     # the Secretion kernel (FlexibleDiffusionSolverADE: its own uptake test)
+
     def __init__(self, spec, sim):
         self.spec = spec
         self.sim = sim
@@ -201,8 +203,8 @@ class FlexibleDiffusionSolverFE:
                 if kind == "ConstantConcentration":
                     secrete_constant(c, self.tp, s.has_cc, s.cc, nx, ny, nz)
                 elif kind == "Secretion":
-                    secrete(c, self.tp, s.has_secr, s.secr, bool(f.spec.uptake), s.has_up, s.up_max, s.up_rel,
-                            nx, ny, nz)
+                    self._secrete(c, self.tp, s.has_secr, s.secr, bool(f.spec.uptake), s.has_up, s.up_max,
+                                  s.up_rel, nx, ny, nz)
                 else:
                     secrete_on_contact(c, sim.lattice.field, sim.cells.ci, s.has_soc_row, s.has_soc, s.soc,
                                        self.potts_off, self.potts_periodic, nx, ny, nz)
